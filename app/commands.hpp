@@ -1,0 +1,8 @@
+#pragma once
+// Subcommands of the `hca` executable. Each adds itself to the CLI11 app; errors of bad input are
+// hca::InputError (exit 2), other failures std::exception (exit 1).
+#include <CLI/CLI.hpp>
+
+namespace hca::cli {
+void add_run_command(CLI::App& app);
+}  // namespace hca::cli

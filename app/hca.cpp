@@ -1,0 +1,25 @@
+// hca: the toolkit's one executable. Subcommands: run (one scene); more are added by sweep/ and
+// fit/.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "engine/params.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hca: strength of fluid-saturated brittle materials by hybrid cellular automata"};
+  app.require_subcommand(1);
+  hca::cli::add_run_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const hca::InputError& e) {
+    std::cerr << "hca: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hca: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,6 @@
+foreach(part engine fit sweep)
+  string(TOUPPER ${part} PART)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake AND (part STREQUAL "engine" OR HCA_BUILD_${PART}))
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
+  endif()
+endforeach()

@@ -1,0 +1,135 @@
+// The registry of scene keys: every key the engine accepts, once, with unit, range and meaning.
+// Names of physical parameters are the contract of ../shared/spec/parameters.md.
+#include <limits>
+
+#include "engine/params.hpp"
+
+namespace hca {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+ParamSpec spec(std::string key, ParamType type, std::string unit, std::string doc) {
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = type;
+  s.unit = std::move(unit);
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParamSpec real(std::string key, std::string unit, double lo, double hi, bool lo_open,
+               std::string doc) {
+  ParamSpec s = spec(std::move(key), ParamType::real, std::move(unit), std::move(doc));
+  s.lo = lo;
+  s.hi = hi;
+  s.has_range = true;
+  s.lo_open = lo_open;
+  return s;
+}
+ParamSpec positive(std::string key, std::string unit, std::string doc) {
+  return real(std::move(key), std::move(unit), 0.0, inf, true, std::move(doc));
+}
+ParamSpec nonneg(std::string key, std::string unit, std::string doc) {
+  return real(std::move(key), std::move(unit), 0.0, inf, false, std::move(doc));
+}
+ParamSpec integer(std::string key, double lo, double hi, std::string doc, bool identity = true) {
+  ParamSpec s = spec(std::move(key), ParamType::integer, "-", std::move(doc));
+  s.lo = lo;
+  s.hi = hi;
+  s.has_range = true;
+  s.identity = identity;
+  return s;
+}
+ParamSpec text(std::string key, std::vector<std::string> choices, std::string doc,
+               bool identity = true) {
+  ParamSpec s = spec(std::move(key), ParamType::text, "", std::move(doc));
+  s.choices = std::move(choices);
+  s.identity = identity;
+  return s;
+}
+ParamSpec boolean(std::string key, std::string doc, bool identity = true) {
+  ParamSpec s = spec(std::move(key), ParamType::boolean, "", std::move(doc));
+  s.identity = identity;
+  return s;
+}
+
+// The material keys exist under `solid.` (the sample, or the blocks in shear) and `interface.`.
+void add_material(std::vector<ParamSpec>& v, const std::string& t) {
+  v.push_back(positive(t + ".young_modulus", "Pa", "Young's modulus E"));
+  v.push_back(positive(t + ".bulk_modulus", "Pa", "true drained bulk modulus K"));
+  v.push_back(positive(t + ".grain_bulk_modulus", "Pa", "grain bulk modulus Ks (a = 1 - K/Ks)"));
+  v.push_back(positive(t + ".density", "kg/m^3", "bulk density of an element (mass = density x volume)"));
+  v.push_back(positive(t + ".compressive_strength", "Pa", "uniaxial compressive strength sigma_c"));
+  v.push_back(real(t + ".strength_ratio", "-", 1.0, inf, false, "lambda = sigma_c / sigma_t"));
+  v.push_back(real(t + ".porosity", "-", 0.0, 1.0, true, "initial porosity phi0"));
+  v.push_back(nonneg(t + ".permeability", "m^2", "permeability k (0 = undrained)"));
+  v.push_back(real(t + ".pore_pressure_factor", "-", 0.0, 1.0, false,
+                   "b: weight of pore pressure in the yield and fracture criteria"));
+  v.push_back(nonneg(t + ".internal_friction", "-", "beta of the Mises-Schleicher yield criterion"));
+  v.push_back(nonneg(t + ".dilatancy", "-", "Lambda of the Nikolaevskiy flow rule"));
+  v.push_back(positive(t + ".yield_stress", "Pa", "Y of the yield criterion"));
+  v.push_back(nonneg(t + ".contact_friction", "-", "Coulomb friction mu of unlinked pairs"));
+  v.push_back(boolean(t + ".plasticity", "Nikolaevskiy plasticity on (default false)"));
+  v.push_back(boolean(t + ".fracture", "Drucker-Prager pair fracture on (default true)"));
+  v.push_back(nonneg(t + ".strength_scatter", "-",
+                     "relative std. dev. of sigma_c per linked pair (seeded, default 0)"));
+}
+
+std::vector<ParamSpec> build() {
+  std::vector<ParamSpec> v;
+  v.push_back(text("scene.kind", {"uniaxial"}, "benchmark problem (shear: not available yet)"));
+  v.push_back(text("scene.plane", {"stress", "strain"}, "2D closure (uniaxial default: stress)"));
+  v.push_back(integer("scene.seed", 0, 9.0e15, "seed of every random choice in the scene"));
+
+  v.push_back(positive("sample.width", "m", "W, across the load"));
+  v.push_back(positive("sample.height", "m", "H, along the load (default 2 W)"));
+  v.push_back(positive("sample.element_size", "m", "d, centre distance of neighbours (default W/40)"));
+  v.push_back(boolean("sample.periodic_x", "periodic in x (default false: free lateral faces)"));
+
+  add_material(v, "solid");
+
+  v.push_back(positive("fluid.viscosity", "Pa s", "eta"));
+  v.push_back(positive("fluid.bulk_modulus", "Pa", "K_fl"));
+  v.push_back(positive("fluid.density", "kg/m^3", "rho_fl^0 at P0"));
+  v.push_back(nonneg("fluid.initial_pressure", "Pa", "P0"));
+  v.push_back(text("fluid.pore_volume_rule", {"stress", "biot"}, "pore-volume update rule"));
+
+  v.push_back(positive("loading.strain_rate", "1/s", "epsilon_dot = V/H"));
+  v.push_back(text("loading.direction", {"compression", "tension"}, "sense of the platen motion"));
+  v.push_back(text("loading.platen", {"frictionless", "bonded"},
+                   "platen rows free in x (frictionless) or held in x (bonded)"));
+  v.push_back(nonneg("loading.ramp_time", "s",
+                     "smooth (sinusoidal) velocity ramp; default 5 transit times H/c_P"));
+
+  v.push_back(real("numerics.dt_safety", "-", 0.0, 0.5, true, "dt = dt_safety * d / c_P"));
+  v.push_back(text("numerics.damping", {"pair_viscous", "local", "none"}, "damping law"));
+  v.push_back(real("numerics.damping_ratio", "-", 0.0, 1.0, false,
+                   "pair_viscous: fraction of critical; local: Cundall coefficient"));
+
+  v.push_back(real("run.stop_drop_fraction", "-", 0.0, 1.0, true,
+                   "stop when the stress falls below this fraction of its peak"));
+  v.push_back(positive("run.max_strain", "-", "stop at this axial strain"));
+  v.push_back(integer("run.max_steps", 1, 9.0e15, "stop after this many steps"));
+
+  v.push_back(integer("output.series_every", 0, 9.0e15,
+                      "write a series row every N steps (0: about 2000 rows)", false));
+  v.push_back(positive("output.max_wall_s", "s", "give up after this wall time (status timeout)"));
+  v.back().identity = false;
+  return v;
+}
+
+}  // namespace
+
+const std::vector<ParamSpec>& param_specs() {
+  static const std::vector<ParamSpec> specs = build();
+  return specs;
+}
+
+const ParamSpec* find_param_spec(std::string_view key) {
+  for (const auto& s : param_specs())
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+}  // namespace hca

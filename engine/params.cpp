@@ -1,0 +1,240 @@
+// Reading parameters at the edge: TOML scene tables and `key=value` overrides, validated against
+// the registry (param_registry.cpp) with messages that name file, line, key, value and the fix.
+#include "engine/params.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <toml++/toml.h>
+
+namespace hca {
+
+std::string SourceLoc::str() const {
+  if (file.empty()) return "<command line>";
+  if (line <= 0) return file;
+  return fmt::format("{}:{}:{}", file, line, column);
+}
+
+static std::string format_input_error(const SourceLoc& w, const std::string& key,
+                                      const std::string& value, const std::string& problem,
+                                      const std::string& allowed) {
+  std::string msg = w.str() + ": ";
+  if (!key.empty()) msg += key;
+  if (!value.empty()) msg += " = " + value;
+  if (!key.empty() || !value.empty()) msg += ": ";
+  msg += problem;
+  if (!allowed.empty()) msg += " (allowed: " + allowed + ")";
+  return msg;
+}
+
+InputError::InputError(const SourceLoc& w, std::string k, std::string v, std::string p,
+                       std::string a)
+    : std::runtime_error(format_input_error(w, k, v, p, a)),
+      where(w),
+      key(std::move(k)),
+      value(std::move(v)),
+      problem(std::move(p)),
+      allowed(std::move(a)) {}
+
+std::string to_string(const ParamValue& v) {
+  struct V {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return fmt::format("{}", d); }
+    std::string operator()(const std::string& s) const { return "\"" + s + "\""; }
+  };
+  return std::visit(V{}, v);
+}
+
+std::string ParamSpec::allowed_text() const {
+  switch (type) {
+    case ParamType::boolean: return "true or false";
+    case ParamType::text: {
+      std::string s;
+      for (const auto& c : choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
+      return "one of " + s;
+    }
+    case ParamType::integer:
+      return fmt::format("an integer in [{}, {}]", lo, hi);
+    case ParamType::real: {
+      std::string unit_s = unit == "-" ? "" : " " + unit;
+      if (std::isinf(hi))
+        return fmt::format("a number {} {}{}", lo_open ? ">" : ">=", lo, unit_s);
+      return fmt::format("a number in {}{}, {}]{}", lo_open ? "(" : "[", lo, hi, unit_s);
+    }
+  }
+  return "";
+}
+
+static void check_value(const ParamSpec& s, const ParamValue& v, const SourceLoc& where) {
+  auto fail = [&](const std::string& problem) {
+    throw InputError(where, s.key, to_string(v), problem, s.allowed_text());
+  };
+  switch (s.type) {
+    case ParamType::boolean:
+      if (!std::holds_alternative<bool>(v)) fail("expected a boolean");
+      return;
+    case ParamType::text: {
+      if (!std::holds_alternative<std::string>(v)) fail("expected a string");
+      const auto& t = std::get<std::string>(v);
+      for (const auto& c : s.choices)
+        if (c == t) return;
+      fail("unknown choice");
+      return;
+    }
+    case ParamType::integer: {
+      if (!std::holds_alternative<std::int64_t>(v)) fail("expected an integer");
+      const double x = double(std::get<std::int64_t>(v));
+      if (x < s.lo || x > s.hi) fail("out of range");
+      return;
+    }
+    case ParamType::real: {
+      double x;
+      if (std::holds_alternative<double>(v)) x = std::get<double>(v);
+      else if (std::holds_alternative<std::int64_t>(v)) x = double(std::get<std::int64_t>(v));
+      else { fail("expected a number"); return; }
+      if (!std::isfinite(x)) fail("not a finite number");
+      const bool below = s.lo_open ? !(x > s.lo) : !(x >= s.lo);
+      if (below || x > s.hi) fail("out of range");
+      return;
+    }
+  }
+}
+
+void ParamSet::set(const std::string& key, ParamValue value, const SourceLoc& where) {
+  const ParamSpec* s = find_param_spec(key);
+  if (!s) {
+    // Suggest keys of the same table to make typos easy to fix.
+    std::string table = key.substr(0, key.find('.'));
+    std::string same;
+    for (const auto& p : param_specs())
+      if (p.key.rfind(table + ".", 0) == 0) same += (same.empty() ? "" : ", ") + p.key;
+    throw InputError(where, key, to_string(value), "unknown key",
+                     same.empty() ? "tables scene, sample, solid, interface, fluid, loading, "
+                                    "numerics, run, output"
+                                  : same);
+  }
+  if (s->type == ParamType::real && std::holds_alternative<std::int64_t>(value))
+    value = double(std::get<std::int64_t>(value));
+  check_value(*s, value, where);
+  values_[key] = Param{std::move(value), where};
+}
+
+const Param* ParamSet::find(const std::string& key) const {
+  auto it = values_.find(key);
+  return it == values_.end() ? nullptr : &it->second;
+}
+
+bool ParamSet::has_table(const std::string& prefix) const {
+  for (const auto& t : tables_)
+    if (t == prefix) return true;
+  for (const auto& [k, v] : values_)
+    if (k.rfind(prefix + ".", 0) == 0) return true;
+  return false;
+}
+
+static SourceLoc loc_of(const toml::node& n, const std::string& file) {
+  const auto& src = n.source();
+  return SourceLoc{file, int(src.begin.line), int(src.begin.column)};
+}
+
+void read_scene_table(const toml::table& root, const std::string& file, ParamSet& into) {
+  for (const auto& [tkey, tnode] : root) {
+    const std::string tname(tkey.str());
+    const auto* tab = tnode.as_table();
+    if (!tab) {
+      throw InputError(loc_of(tnode, file), tname, "", "a scene file holds only tables",
+                       "[scene], [sample], [solid], [interface], [fluid], [loading], [numerics], "
+                       "[run], [output]");
+    }
+    into.mark_table(tname);
+    for (const auto& [k, node] : *tab) {
+      const std::string key = tname + "." + std::string(k.str());
+      const SourceLoc where = loc_of(node, file);
+      ParamValue v;
+      if (auto b = node.value_exact<bool>()) v = *b;
+      else if (auto i = node.value_exact<std::int64_t>()) v = *i;
+      else if (auto d = node.value_exact<double>()) v = *d;
+      else if (auto s = node.value_exact<std::string>()) v = *s;
+      else
+        throw InputError(where, key, "", "unsupported value type (tables and arrays are not scene values)",
+                         "a number, string or boolean");
+      into.set(key, std::move(v), where);
+    }
+    if (tab->empty()) {
+      bool known = false;
+      for (const auto& p : param_specs())
+        if (p.key.rfind(tname + ".", 0) == 0) known = true;
+      if (!known)
+        throw InputError(loc_of(tnode, file), "[" + tname + "]", "", "unknown table",
+                         "scene, sample, solid, interface, fluid, loading, numerics, run, output");
+    }
+  }
+}
+
+ParamSet read_scene_file(const std::string& path) {
+  ParamSet set;
+  set.file = path;
+  if (!std::filesystem::exists(path))
+    throw InputError(SourceLoc{path, 0, 0}, "", "", "scene file not found", "a readable TOML file");
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(SourceLoc{path, int(b.line), int(b.column)}, "", "",
+                     "TOML syntax error: " + std::string(e.description()), "");
+  }
+  read_scene_table(root, path, set);
+  return set;
+}
+
+ParamValue parse_value(const ParamSpec& s, std::string_view text, const SourceLoc& where) {
+  auto fail = [&](const std::string& problem) -> ParamValue {
+    throw InputError(where, s.key, std::string(text), problem, s.allowed_text());
+  };
+  std::string t(text);
+  switch (s.type) {
+    case ParamType::boolean:
+      if (t == "true") return true;
+      if (t == "false") return false;
+      return fail("expected a boolean");
+    case ParamType::text:
+      if (t.size() >= 2 && (t.front() == '"' || t.front() == '\'') && t.back() == t.front())
+        t = t.substr(1, t.size() - 2);
+      return t;
+    case ParamType::integer: {
+      std::int64_t i = 0;
+      auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), i);
+      if (ec != std::errc() || p != t.data() + t.size()) return fail("expected an integer");
+      return i;
+    }
+    case ParamType::real: {
+      double d = 0;
+      auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), d);
+      if (ec != std::errc() || p != t.data() + t.size() || t.empty())
+        return fail("expected a number");
+      return d;
+    }
+  }
+  return fail("unsupported type");
+}
+
+void apply_override(ParamSet& set, std::string_view assignment, const std::string& origin) {
+  const SourceLoc where{origin, 0, 0};
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0)
+    throw InputError(where, std::string(assignment), "", "an override must read key=value",
+                     "e.g. --set loading.strain_rate=10");
+  const std::string key(assignment.substr(0, eq));
+  const ParamSpec* s = find_param_spec(key);
+  if (!s) {
+    set.set(key, std::string(assignment.substr(eq + 1)), where);  // throws "unknown key"
+    return;
+  }
+  set.set(key, parse_value(*s, assignment.substr(eq + 1), where), where);
+}
+
+}  // namespace hca

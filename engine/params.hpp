@@ -1,0 +1,96 @@
+#pragma once
+// Parameters of a scene: the registry of every key the engine accepts (names, types, units,
+// ranges), a flat key→value set read from a TOML scene file or `--set key=value`, and the errors
+// raised at that edge. Names follow ../shared/spec/parameters.md (a contract) and are SI.
+//
+// Contract:
+//   * read_scene_file / read_scene_table reject unknown keys, wrong types and out-of-range values
+//     with an InputError that names file, line, column, key, value and what is allowed;
+//   * apply_override parses "key=value" with the registered type of `key`;
+//   * nothing here fills defaults: resolve_scene (scene.hpp) does, so a ParamSet holds exactly
+//     what the user said.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace toml {
+inline namespace v3 {
+class table;
+}
+}  // namespace toml
+
+namespace hca {
+
+struct SourceLoc {
+  std::string file;  // "" for values that did not come from a file
+  int line = 0;
+  int column = 0;
+  std::string str() const;  // "file:line:col" or "<origin>"
+};
+
+// A clear message for bad input, raised at the edge (file, line, key, value, what is allowed).
+class InputError : public std::runtime_error {
+ public:
+  InputError(const SourceLoc& where, std::string key, std::string value, std::string problem,
+             std::string allowed);
+  const SourceLoc where;
+  const std::string key, value, problem, allowed;
+};
+
+enum class ParamType { real, integer, boolean, text };
+using ParamValue = std::variant<bool, std::int64_t, double, std::string>;
+std::string to_string(const ParamValue& v);
+
+// One registered key.
+struct ParamSpec {
+  std::string key;       // "table.snake_case"
+  ParamType type = ParamType::real;
+  std::string unit;      // SI unit, "-" for dimensionless, "" for text/bool
+  std::string doc;
+  double lo = 0, hi = 0;          // allowed closed range for numbers (if has_range)
+  bool has_range = false;
+  bool lo_open = false;           // range is (lo, hi] instead of [lo, hi]
+  std::vector<std::string> choices;  // allowed values for text keys
+  bool identity = true;           // enters the run id (physics/numerics); false for output keys
+  std::string allowed_text() const;
+};
+
+const std::vector<ParamSpec>& param_specs();
+const ParamSpec* find_param_spec(std::string_view key);
+
+struct Param {
+  ParamValue value;
+  SourceLoc where;
+};
+
+// What the user said: key → value with its source location. Keys are validated on insertion.
+class ParamSet {
+ public:
+  // Validates key, type and range against the registry; throws InputError.
+  void set(const std::string& key, ParamValue value, const SourceLoc& where);
+  bool has(const std::string& key) const { return values_.count(key) != 0; }
+  const Param* find(const std::string& key) const;
+  const std::map<std::string, Param>& values() const { return values_; }
+  bool has_table(const std::string& prefix) const;  // any key "prefix.*" present
+  void mark_table(const std::string& prefix) { tables_.push_back(prefix); }
+  std::string file;  // the scene file, for messages
+
+ private:
+  std::map<std::string, Param> values_;
+  std::vector<std::string> tables_;  // tables present even if empty (e.g. "[fluid]")
+};
+
+ParamSet read_scene_file(const std::string& path);
+// Reads a parsed TOML table (a scene file, or a study's inline base scene) into `into`.
+void read_scene_table(const toml::table& table, const std::string& file, ParamSet& into);
+// "key=value" from the command line or a study; value parsed by the key's registered type.
+void apply_override(ParamSet& set, std::string_view assignment, const std::string& origin);
+// Parses `text` as a value of the key's registered type (numbers accept 1e-3, 1_000 is refused).
+ParamValue parse_value(const ParamSpec& spec, std::string_view text, const SourceLoc& where);
+
+}  // namespace hca

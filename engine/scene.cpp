@@ -1,0 +1,189 @@
+// Resolving a scene: defaults, derived constants, consistency checks, canonical record, run id.
+#include "engine/scene.hpp"
+
+#include <fmt/format.h>
+#include <openssl/evp.h>
+
+#include <cmath>
+
+namespace hca {
+namespace {
+
+struct Getter {
+  const ParamSet& set;
+  nlohmann::json& out;
+
+  double real(const std::string& key, double fallback) {
+    double v = fallback;
+    if (const Param* p = set.find(key)) v = std::get<double>(p->value);
+    out[key] = v;
+    return v;
+  }
+  std::int64_t integer(const std::string& key, std::int64_t fallback) {
+    std::int64_t v = fallback;
+    if (const Param* p = set.find(key)) v = std::get<std::int64_t>(p->value);
+    out[key] = v;
+    return v;
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    bool v = fallback;
+    if (const Param* p = set.find(key)) v = std::get<bool>(p->value);
+    out[key] = v;
+    return v;
+  }
+  std::string text(const std::string& key, const std::string& fallback) {
+    std::string v = fallback;
+    if (const Param* p = set.find(key)) v = std::get<std::string>(p->value);
+    out[key] = v;
+    return v;
+  }
+  SourceLoc where(const std::string& key) const {
+    if (const Param* p = set.find(key)) return p->where;
+    return SourceLoc{set.file, 0, 0};
+  }
+};
+
+Material read_material(Getter& g, const std::string& t) {
+  Material m;
+  m.young_modulus_Pa = g.real(t + ".young_modulus", 15e9);
+  m.bulk_modulus_Pa = g.real(t + ".bulk_modulus", 12.5e9);
+  m.grain_bulk_modulus_Pa = g.real(t + ".grain_bulk_modulus", 35.7e9);
+  m.density_kg_m3 = g.real(t + ".density", 2400);
+  m.compressive_strength_Pa = g.real(t + ".compressive_strength", 70e6);
+  m.strength_ratio = g.real(t + ".strength_ratio", 3);
+  m.porosity = g.real(t + ".porosity", 0.1);
+  m.permeability_m2 = g.real(t + ".permeability", 1e-15);
+  m.pore_pressure_factor = g.real(t + ".pore_pressure_factor", 0.1);
+  m.internal_friction = g.real(t + ".internal_friction", 0.57);
+  m.dilatancy = g.real(t + ".dilatancy", 0.36);
+  m.yield_stress_Pa = g.real(t + ".yield_stress", 21.7e6);
+  m.contact_friction = g.real(t + ".contact_friction", 0.5);
+  m.plasticity = g.boolean(t + ".plasticity", false);
+  m.fracture = g.boolean(t + ".fracture", true);
+  m.strength_scatter = g.real(t + ".strength_scatter", 0);
+  m.derive();
+  const double nu = m.poisson_ratio;
+  if (!(nu > -1 && nu < 0.5) || !(9 * m.bulk_modulus_Pa > m.young_modulus_Pa)) {
+    throw InputError(g.where(t + ".bulk_modulus"), t + ".young_modulus, " + t + ".bulk_modulus",
+                     fmt::format("{}, {}", m.young_modulus_Pa, m.bulk_modulus_Pa),
+                     fmt::format("give Poisson's ratio nu = (3K - E)/(6K) = {:.4g}", nu),
+                     "E and K with nu in (-1, 0.5), i.e. E/3 < K, E < 9K");
+  }
+  if (!(m.grain_bulk_modulus_Pa > m.bulk_modulus_Pa)) {
+    throw InputError(g.where(t + ".grain_bulk_modulus"), t + ".grain_bulk_modulus",
+                     fmt::format("{}", m.grain_bulk_modulus_Pa),
+                     "gives a Biot coefficient a = 1 - K/Ks outside (0, 1]",
+                     fmt::format("Ks > K = {}", m.bulk_modulus_Pa));
+  }
+  return m;
+}
+
+}  // namespace
+
+double p_wave_speed(const Material& m, Plane plane) {
+  const double G = m.shear_modulus_Pa, K = m.bulk_modulus_Pa, rho = m.density_kg_m3;
+  if (plane == Plane::strain) return std::sqrt((K + 4 * G / 3) / rho);
+  const double nu = m.poisson_ratio;
+  return std::sqrt(m.young_modulus_Pa / (rho * (1 - nu * nu)));
+}
+
+Scene resolve_scene(const ParamSet& given) {
+  Scene s;
+  s.file = given.file;
+  Getter g{given, s.resolved};
+  s.kind = g.text("scene.kind", "uniaxial");
+  s.plane = g.text("scene.plane", s.kind == "uniaxial" ? "stress" : "strain") == "stress"
+                ? Plane::stress
+                : Plane::strain;
+  s.seed = std::uint64_t(g.integer("scene.seed", 1));
+  s.width_m = g.real("sample.width", 0.01);
+  s.height_m = g.real("sample.height", 2 * s.width_m);
+  s.element_size_m = g.real("sample.element_size", s.width_m / 40);
+  s.periodic_x = g.boolean("sample.periodic_x", false);
+  const double w_over_d = s.width_m / s.element_size_m;
+  if (w_over_d < 4 - 1e-9) {
+    throw InputError(g.where("sample.element_size"), "sample.element_size",
+                     fmt::format("{}", s.element_size_m),
+                     fmt::format("gives W/d = {:.3g}, too coarse", w_over_d),
+                     fmt::format("d <= W/4 = {} m", s.width_m / 4));
+  }
+  const double rows = s.height_m / (s.element_size_m * std::sqrt(3.0) / 2);
+  if (rows < 3) {
+    throw InputError(g.where("sample.height"), "sample.height", fmt::format("{}", s.height_m),
+                     "fewer than 3 element rows fit", "H >= 1.8 d");
+  }
+  if (w_over_d * rows > 5e7) {
+    throw InputError(g.where("sample.element_size"), "sample.element_size",
+                     fmt::format("{}", s.element_size_m),
+                     fmt::format("gives about {:.3g} elements", w_over_d * rows),
+                     "at most 5e7 elements");
+  }
+  s.solid = read_material(g, "solid");
+  for (const auto& [k, p] : given.values())
+    if (k.rfind("interface.", 0) == 0)
+      throw InputError(p.where, k, to_string(p.value),
+                       "interface.* keys belong to the shear scene", "scene.kind = \"shear\"");
+
+  if (given.has_table("fluid")) {
+    FluidParams f;
+    f.viscosity_Pa_s = g.real("fluid.viscosity", 1e-3);
+    f.bulk_modulus_Pa = g.real("fluid.bulk_modulus", 2.2e9);
+    f.density_kg_m3 = g.real("fluid.density", 1000);
+    f.initial_pressure_Pa = g.real("fluid.initial_pressure", 0.1e6);
+    f.pore_volume_rule = g.text("fluid.pore_volume_rule", "stress");
+    s.fluid = f;
+    throw InputError(SourceLoc{given.file, 0, 0}, "[fluid]", "",
+                     "the pore-fluid stage is not available in this version of the engine",
+                     "a dry scene (no [fluid] table)");
+  }
+
+  s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
+  s.loading.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
+  s.loading.bonded_platens =
+      g.text("loading.platen", s.loading.sign > 0 ? "bonded" : "frictionless") == "bonded";
+  if (s.loading.sign > 0 && !s.loading.bonded_platens) {
+    throw InputError(g.where("loading.platen"), "loading.platen", "\"frictionless\"",
+                     "a tension test needs platens that hold the sample", "\"bonded\"");
+  }
+  const double cp = p_wave_speed(s.solid, s.plane);
+  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
+
+  s.numerics.dt_safety = g.real("numerics.dt_safety", 0.15);
+  const std::string damping = g.text("numerics.damping", "pair_viscous");
+  s.numerics.damping = damping == "pair_viscous" ? Damping::pair_viscous
+                       : damping == "local"      ? Damping::local
+                                                 : Damping::none;
+  s.numerics.damping_ratio = g.real("numerics.damping_ratio", 0.1);
+
+  s.limits.stop_drop_fraction = g.real("run.stop_drop_fraction", 0.7);
+  s.limits.max_strain = g.real("run.max_strain", 0.02);
+  s.limits.max_steps = g.integer("run.max_steps", 50'000'000);
+  s.limits.series_every = g.integer("output.series_every", 0);
+  s.limits.max_wall_s = g.real("output.max_wall_s", 0);
+  if (!given.has("output.max_wall_s")) s.resolved.erase("output.max_wall_s");
+  return s;
+}
+
+nlohmann::json identity_json(const Scene& scene) {
+  nlohmann::json id = nlohmann::json::object();
+  for (const auto& [k, v] : scene.resolved.items()) {
+    const ParamSpec* spec = find_param_spec(k);
+    if (spec && spec->identity) id[k] = v;
+  }
+  return id;
+}
+
+std::string sha256_hex(const std::string& text) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(text.data(), text.size(), md, &len, EVP_sha256(), nullptr);
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) hex += fmt::format("{:02x}", md[i]);
+  return hex;
+}
+
+std::string run_id(const Scene& scene) {
+  return sha256_hex(identity_json(scene).dump() + "\n" + kModelVersion).substr(0, 16);
+}
+
+}  // namespace hca

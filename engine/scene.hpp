@@ -1,0 +1,78 @@
+#pragma once
+// The fully resolved scene: every parameter with its default filled in, derived material
+// constants, and the canonical record that a run stores and hashes for its run id.
+//
+// Contract: resolve_scene() either returns a Scene that the engine can run as is, or throws
+// InputError naming the key, its value and what is allowed. Physical consistency (E and K giving
+// nu in (-1, 0.5), W/d >= 4, ...) is checked here, at the edge; kernels only assert.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "engine/material.hpp"
+#include "engine/params.hpp"
+
+namespace hca {
+
+// Bumped whenever a change of the engine changes the numbers a scene produces.
+inline constexpr const char* kModelVersion = "hca-model-1";
+
+enum class Plane { stress, strain };
+enum class Damping { pair_viscous, local, none };
+
+struct FluidParams {
+  double viscosity_Pa_s = 1e-3;
+  double bulk_modulus_Pa = 2.2e9;
+  double density_kg_m3 = 1000;
+  double initial_pressure_Pa = 0.1e6;
+  std::string pore_volume_rule = "stress";
+};
+
+struct Loading {
+  double strain_rate_1_s = 1.0;
+  int sign = -1;              // -1 compression (top platen moves down), +1 tension
+  bool bonded_platens = false;
+  double ramp_time_s = 0;     // resolved (default 5 H / c_P)
+};
+
+struct Numerics {
+  double dt_safety = 0.15;
+  Damping damping = Damping::pair_viscous;
+  double damping_ratio = 0.1;
+};
+
+struct RunLimits {
+  double stop_drop_fraction = 0.7;
+  double max_strain = 0.02;
+  std::int64_t max_steps = 50'000'000;
+  double max_wall_s = 0;        // 0: none
+  std::int64_t series_every = 0;  // 0: about 2000 rows
+};
+
+struct Scene {
+  std::string kind = "uniaxial";
+  Plane plane = Plane::stress;
+  std::uint64_t seed = 1;
+  double width_m = 0.01, height_m = 0.02, element_size_m = 0.01 / 40;
+  bool periodic_x = false;
+  Material solid;
+  std::optional<FluidParams> fluid;  // absent: a dry scene, no fluid state exists
+  Loading loading;
+  Numerics numerics;
+  RunLimits limits;
+  nlohmann::json resolved;  // every key → resolved value, sorted; what the run records
+  std::string file;         // where it came from (not part of the identity)
+};
+
+Scene resolve_scene(const ParamSet& given);
+// Keys that enter the run id (physics and numerics; output keys excluded), canonical order.
+nlohmann::json identity_json(const Scene& scene);
+// Hex digest of the canonical identity JSON and kModelVersion.
+std::string run_id(const Scene& scene);
+std::string sha256_hex(const std::string& text);
+
+// P-wave speed of the plane closure (verification.md sec. 1) and the element-size based dt.
+double p_wave_speed(const Material& m, Plane plane);
+
+}  // namespace hca

@@ -1,0 +1,229 @@
+// Set-up of a sample (columns, pair constants, dt, stage list), the time step, diagnostics.
+#include "engine/simulation.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "engine/laws/pair_elastic.hpp"
+
+namespace hca {
+
+std::vector<std::string> StageList::names() const {
+  std::vector<std::string> s{"kick_drift"};
+  if (platens) s.push_back("platen_rows");
+  if (local_damping) s.push_back("local_damping");
+  s.push_back("pair_increments");
+  s.push_back(plane_strain ? "element_strain(plane_strain)" : "element_strain(plane_stress)");
+  s.push_back("pair_stress");
+  s.push_back("love_stress");
+  if (plasticity) s.push_back("plasticity");
+  if (fracture) s.push_back("fracture");
+  s.push_back(pair_damping ? "pair_forces+pair_damping" : "pair_forces");
+  return s;
+}
+
+Simulation::Simulation(const Scene& scene)
+    : scene_(scene) {
+  setup(make_hex_lattice(scene.width_m, scene.height_m, scene.element_size_m, scene.periodic_x));
+}
+
+Simulation::Simulation(const Scene& scene, Lattice lattice) : scene_(scene) {
+  setup(std::move(lattice));
+}
+
+void Simulation::setup(Lattice lattice) {
+  lattice_ = std::move(lattice);
+  materials_ = {scene_.solid};
+  const std::size_t N = lattice_.size(), P = lattice_.pairs.size();
+  const double d = lattice_.d;
+  const double volume = std::sqrt(3.0) / 2 * d * d;  // hexagonal cell x 1 m
+  const double d_eq2 = 2 * std::sqrt(3.0) / std::numbers::pi * d * d;  // equivalent disk
+
+  stages_.plane_strain = scene_.plane == Plane::strain;
+  stages_.pair_damping = scene_.numerics.damping == Damping::pair_viscous;
+  stages_.local_damping = scene_.numerics.damping == Damping::local;
+
+  auto zeros = [](std::size_t n) { return std::vector<double>(n, 0.0); };
+  e_.x = lattice_.x;
+  e_.y = lattice_.y;
+  for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.fx, &e_.fy, &e_.torque, &e_.a_xx,
+                  &e_.a_xy, &e_.a_yx, &e_.a_yy, &e_.b_xx, &e_.b_xy, &e_.b_yy, &e_.dsigma_mean,
+                  &e_.sxx, &e_.syy, &e_.sxy, &e_.platen_fx, &e_.platen_fy})
+    *c = zeros(N);
+  if (stages_.plane_strain) e_.szz = zeros(N);
+  e_.mass.assign(N, materials_[0].density_kg_m3 * volume);
+  e_.volume.assign(N, volume);
+  e_.inertia.resize(N);
+  for (std::size_t i = 0; i < N; ++i) e_.inertia[i] = e_.mass[i] * d_eq2 / 8;
+  e_.material.assign(N, 0);
+  e_.role.assign(N, std::uint8_t(Role::interior));
+  for (std::size_t i = 0; i < N; ++i) {
+    if (lattice_.row[i] == 0) {
+      e_.role[i] = std::uint8_t(Role::bottom_platen);
+      bottom_row_.push_back(std::uint32_t(i));
+    } else if (lattice_.row[i] == lattice_.rows - 1) {
+      e_.role[i] = std::uint8_t(Role::top_platen);
+      top_row_.push_back(std::uint32_t(i));
+    } else if (lattice_.row[i] == lattice_.rows / 2) {
+      mid_row_.push_back(std::uint32_t(i));
+    }
+  }
+  platen_arm_ = std::sqrt(3.0) / 4 * d;
+
+  // pairs and their constants
+  std::mt19937_64 rng(scene_.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  p_.i.resize(P);
+  p_.j.resize(P);
+  p_.shift_x.resize(P);
+  for (auto* c : {&p_.sigma, &p_.tau, &p_.nx, &p_.ny, &p_.r, &p_.dr_r, &p_.dl_r}) *c = zeros(P);
+  p_.area.assign(P, d / std::sqrt(3.0));
+  p_.love_weight.assign(P, (d / 2) * (d / std::sqrt(3.0)) / volume);
+  p_.stiffness.resize(P);
+  p_.mb_i.resize(P);
+  p_.mb_j.resize(P);
+  p_.strength.resize(P);
+  p_.strength_ratio.resize(P);
+  p_.friction.resize(P);
+  p_.damping.assign(P, 0.0);
+  p_.linked.assign(P, 1);
+  p_.breakable.resize(P);
+  for (std::size_t k = 0; k < P; ++k) {
+    const auto& lp = lattice_.pairs[k];
+    p_.i[k] = lp.i;
+    p_.j[k] = lp.j;
+    p_.shift_x[k] = lp.shift_x;
+    const Material& mi = materials_[e_.material[lp.i]];
+    const Material& mj = materials_[e_.material[lp.j]];
+    const auto law = law::PairElastic::between(mi.shear_modulus_Pa, mi.many_body_c,
+                                               mj.shear_modulus_Pa, mj.many_body_c);
+    p_.stiffness[k] = law.k_Pa;
+    p_.mb_i[k] = law.w_i;
+    p_.mb_j[k] = law.w_j;
+    const double sc = 0.5 * (mi.compressive_strength_Pa + mj.compressive_strength_Pa);
+    const double scatter = 0.5 * (mi.strength_scatter + mj.strength_scatter);
+    p_.strength[k] = scatter > 0 ? sc * std::max(0.1, 1 + scatter * normal(rng)) : sc;
+    p_.strength_ratio[k] = 0.5 * (mi.strength_ratio + mj.strength_ratio);
+    p_.friction[k] = 0.5 * (mi.contact_friction + mj.contact_friction);
+    p_.breakable[k] = (mi.fracture && mj.fracture) ? 1 : 0;
+    if (p_.breakable[k]) stages_.fracture = true;
+    if (stages_.pair_damping) {
+      // zeta x critical damping of the pair's normal spring: k_n = stiffness S / r
+      const double kn = law.k_Pa * p_.area[k] / d;
+      const double m_eff = e_.mass[lp.i] * e_.mass[lp.j] / (e_.mass[lp.i] + e_.mass[lp.j]);
+      p_.damping[k] = scene_.numerics.damping_ratio * 2 * std::sqrt(kn * m_eff);
+    }
+  }
+  // plasticity: only elements of plastic materials, only their pairs
+  for (std::size_t i = 0; i < N; ++i)
+    if (materials_[e_.material[i]].plasticity) plastic_elements_.push_back(std::uint32_t(i));
+  if (!plastic_elements_.empty()) {
+    stages_.plasticity = true;
+    e_.gamma_p = zeros(N);
+    e_.theta_p = zeros(N);
+    e_.ret_m.assign(N, 1.0);
+    e_.ret_mean_tr = zeros(N);
+    e_.ret_mean_fin = zeros(N);
+    for (std::size_t k = 0; k < P; ++k)
+      if (materials_[e_.material[p_.i[k]]].plasticity || materials_[e_.material[p_.j[k]]].plasticity)
+        plastic_pairs_.push_back(std::uint32_t(k));
+  }
+
+  // time step from the P-wave speed of the stiffest material
+  c_p_ = 0;
+  for (const auto& m : materials_) c_p_ = std::max(c_p_, p_wave_speed(m, scene_.plane));
+  dt_ = scene_.numerics.dt_safety * d / c_p_;
+
+  // loading: smooth (sinusoidal) ramp to the final platen velocity, bottom fixed
+  stages_.platens = true;
+  const double V = platen_velocity_final() * scene_.loading.sign;
+  const double ramp = scene_.loading.ramp_time_s;
+  top_velocity = [V, ramp](double t) {
+    if (t >= ramp || ramp <= 0) return V;
+    return V * 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
+  };
+  bottom_velocity = [](double) { return 0.0; };
+  pair_forces();  // geometry of the initial state (forces are zero)
+}
+
+double Simulation::platen_velocity_final() const {
+  return scene_.loading.strain_rate_1_s * lattice_.platen_distance();
+}
+
+void Simulation::step() {
+  kick_drift();
+  pair_increments();
+  if (stages_.plane_strain) element_strain_impl<true>();
+  else element_strain_impl<false>();
+  pair_stress();
+  love_stress();
+  if (stages_.plasticity) plasticity();
+  if (stages_.fracture) fracture();
+  pair_forces();
+  time_ += dt_;
+  ++steps_;
+}
+
+void Simulation::element_strain() {
+  if (stages_.plane_strain) element_strain_impl<true>();
+  else element_strain_impl<false>();
+}
+
+double Simulation::sigma_yy_platens() const {
+  return (top_reaction_ - bottom_reaction_) / (2 * lattice_.load_width());
+}
+
+double Simulation::strain_yy() const {
+  return (top_displacement_ - bottom_displacement_) / lattice_.platen_distance();
+}
+
+double Simulation::strain_xx_mid() const {
+  if (mid_row_.size() < 2 || lattice_.periodic_x) return 0;
+  std::uint32_t left = mid_row_.front(), right = mid_row_.front();
+  for (auto i : mid_row_) {
+    if (lattice_.x[i] < lattice_.x[left]) left = i;
+    if (lattice_.x[i] > lattice_.x[right]) right = i;
+  }
+  const double L0 = lattice_.x[right] - lattice_.x[left];
+  return (e_.x[right] - e_.x[left]) / L0 - 1;
+}
+
+double Simulation::kinetic_energy() const {
+  double k = 0;
+  for (std::size_t i = 0; i < e_.size(); ++i)
+    k += 0.5 * e_.mass[i] * (e_.vx[i] * e_.vx[i] + e_.vy[i] * e_.vy[i]) +
+         0.5 * e_.inertia[i] * e_.omega[i] * e_.omega[i];
+  return k;
+}
+
+bool Simulation::state_finite() const {
+  for (std::size_t i = 0; i < e_.size(); ++i)
+    if (!std::isfinite(e_.x[i] + e_.y[i] + e_.vx[i] + e_.vy[i] + e_.omega[i] + e_.syy[i]))
+      return false;
+  return std::isfinite(top_reaction_ + bottom_reaction_);
+}
+
+nlohmann::json Simulation::derived() const {
+  nlohmann::json j;
+  j["dt_s"] = dt_;
+  j["dt_rule"] = "numerics.dt_safety * d / c_P";
+  j["p_wave_speed_m_s"] = c_p_;
+  j["elements"] = e_.size();
+  j["pairs"] = p_.size();
+  j["rows"] = lattice_.rows;
+  j["elements_per_short_row"] = lattice_.per_row;
+  j["platen_distance_m"] = lattice_.platen_distance();
+  j["load_width_m"] = lattice_.load_width();
+  j["platen_velocity_m_s"] = platen_velocity_final();
+  j["ramp_time_s"] = scene_.loading.ramp_time_s;
+  j["stages"] = stages_.names();
+  j["shear_modulus_Pa"] = materials_[0].shear_modulus_Pa;
+  j["poisson_ratio"] = materials_[0].poisson_ratio;
+  j["biot_a"] = materials_[0].biot_a;
+  j["pair_damping_N_s_m"] = p_.damping.empty() ? 0.0 : p_.damping[0];
+  return j;
+}
+
+}  // namespace hca

@@ -1,0 +1,277 @@
+// The stages of a time step: one loop each over elements or pairs, over the columns they touch.
+// Laws come from engine/laws/; nothing here allocates, and no stage branches on a module per pair.
+#include <cassert>
+#include <cmath>
+
+#include "engine/laws/coulomb_contact.hpp"
+#include "engine/laws/drucker_prager.hpp"
+#include "engine/laws/nikolaevskiy.hpp"
+#include "engine/laws/plane_closure.hpp"
+#include "engine/simulation.hpp"
+
+namespace hca {
+
+// Leapfrog kick and drift. Platen rows: y-velocity prescribed (and x held if bonded); the force
+// the platen must exert to impose that motion is their reaction, which enters their Love stress.
+void Simulation::kick_drift() {
+  const double dt = dt_;
+  const double t_half = time_ + 0.5 * dt;
+  const bool presc_bottom = stages_.platens && bool(bottom_velocity);
+  const bool presc_top = stages_.platens && bool(top_velocity);
+  const double v_bottom = presc_bottom ? bottom_velocity(t_half) : 0.0;
+  const double v_top = presc_top ? top_velocity(t_half) : 0.0;
+  const bool bonded = scene_.loading.bonded_platens;
+  const double alpha = stages_.local_damping ? scene_.numerics.damping_ratio : 0.0;
+  double top_sum = 0, bottom_sum = 0, ext_power = 0;
+
+  const std::size_t N = e_.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    double fx = e_.fx[i], fy = e_.fy[i], tq = e_.torque[i];
+    if (alpha > 0) {  // Cundall local damping: F -= alpha |F| sign(v)
+      fx -= alpha * std::abs(fx) * (e_.vx[i] > 0 ? 1.0 : (e_.vx[i] < 0 ? -1.0 : 0.0));
+      fy -= alpha * std::abs(fy) * (e_.vy[i] > 0 ? 1.0 : (e_.vy[i] < 0 ? -1.0 : 0.0));
+      tq -= alpha * std::abs(tq) * (e_.omega[i] > 0 ? 1.0 : (e_.omega[i] < 0 ? -1.0 : 0.0));
+    }
+    const double m = e_.mass[i];
+    const auto role = Role(e_.role[i]);
+    const bool presc = (role == Role::top_platen && presc_top) ||
+                       (role == Role::bottom_platen && presc_bottom);
+    if (!presc) {
+      e_.vx[i] += fx / m * dt;
+      e_.vy[i] += fy / m * dt;
+    } else {
+      const double vy_new = role == Role::top_platen ? v_top : v_bottom;
+      const double ry = m * (vy_new - e_.vy[i]) / dt - fy;
+      double rx = 0, vx_new = e_.vx[i] + fx / m * dt;
+      if (bonded) {
+        vx_new = 0;
+        rx = m * (0 - e_.vx[i]) / dt - fx;
+      }
+      ext_power += ry * 0.5 * (vy_new + e_.vy[i]) + rx * 0.5 * (vx_new + e_.vx[i]);
+      e_.platen_fx[i] = rx;
+      e_.platen_fy[i] = ry;
+      (role == Role::top_platen ? top_sum : bottom_sum) += ry;
+      e_.vx[i] = vx_new;
+      e_.vy[i] = vy_new;
+    }
+    e_.omega[i] += tq / e_.inertia[i] * dt;
+    e_.x[i] += e_.vx[i] * dt;
+    e_.y[i] += e_.vy[i] * dt;
+    e_.theta[i] += e_.omega[i] * dt;
+    e_.fx[i] = e_.fy[i] = e_.torque[i] = 0;
+    e_.a_xx[i] = e_.a_xy[i] = e_.a_yx[i] = e_.a_yy[i] = 0;
+    e_.b_xx[i] = e_.b_xy[i] = e_.b_yy[i] = 0;
+  }
+  if (presc_top) {
+    top_reaction_ = top_sum;
+    top_displacement_ += v_top * dt;
+  }
+  if (presc_bottom) {
+    bottom_reaction_ = bottom_sum;
+    bottom_displacement_ += v_bottom * dt;
+  }
+  energy_.external_work += ext_power * dt;
+}
+
+// Relative displacement of each pair over the step, split into the centre-distance change d_r
+// and the shear displacement d_l at the contact point (rotations included, model.md 3.1), and the
+// least-squares sums of each element: A = sum du (x) r, B = sum r (x) r over linked pairs and
+// unlinked pairs in contact.
+void Simulation::pair_increments() {
+  const double dt = dt_;
+  const std::size_t P = p_.size();
+  for (std::size_t k = 0; k < P; ++k) {
+    const auto i = p_.i[k], j = p_.j[k];
+    const double dux = (e_.vx[j] - e_.vx[i]) * dt, duy = (e_.vy[j] - e_.vy[i]) * dt;
+    const double nx = p_.nx[k], ny = p_.ny[k], r = p_.r[k];
+    const double dn = dux * nx + duy * ny;
+    const double dl = -dux * ny + duy * nx - (e_.omega[i] + e_.omega[j]) * 0.5 * r * dt;
+    p_.dr_r[k] = dn / r;
+    p_.dl_r[k] = dl / r;
+    if (!p_.linked[k] && !(p_.sigma[k] < 0)) continue;
+    const double rx = r * nx, ry = r * ny;
+    const double axx = dux * rx, axy = dux * ry, ayx = duy * rx, ayy = duy * ry;
+    const double bxx = rx * rx, bxy = rx * ry, byy = ry * ry;
+    for (const auto e : {i, j}) {
+      e_.a_xx[e] += axx;
+      e_.a_xy[e] += axy;
+      e_.a_yx[e] += ayx;
+      e_.a_yy[e] += ayy;
+      e_.b_xx[e] += bxx;
+      e_.b_xy[e] += bxy;
+      e_.b_yy[e] += byy;
+    }
+  }
+}
+
+// Element strain increment by least squares, d eps = A B^-1 (exact for affine motion), and the
+// many-body predictor d sigma_mean from Hooke's law with the plane closure (model.md 11.1).
+template <bool PlaneStrain>
+void Simulation::element_strain_impl() {
+  const law::PlaneStrainClosure strain_closure(materials_[0]);
+  const law::PlaneStressClosure stress_closure(materials_[0]);
+  const std::size_t N = e_.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    const double bxx = e_.b_xx[i], bxy = e_.b_xy[i], byy = e_.b_yy[i];
+    const double det = bxx * byy - bxy * bxy;
+    double tr2 = 0;
+    if (det > 1e-9 * (bxx + byy) * (bxx + byy)) {
+      // (A B^-1)_xx + (A B^-1)_yy with B^-1 = [byy -bxy; -bxy bxx] / det
+      tr2 = (e_.a_xx[i] * byy - e_.a_xy[i] * bxy - e_.a_yx[i] * bxy + e_.a_yy[i] * bxx) / det;
+    }
+    if constexpr (PlaneStrain) {
+      const double dm = strain_closure.d_mean(tr2);
+      e_.dsigma_mean[i] = dm;
+      e_.szz[i] += strain_closure.d_zz(dm);
+    } else {
+      e_.dsigma_mean[i] = stress_closure.d_mean(tr2);
+    }
+    e_.sxx[i] = e_.syy[i] = e_.sxy[i] = 0;
+  }
+}
+template void Simulation::element_strain_impl<true>();
+template void Simulation::element_strain_impl<false>();
+
+// Many-body pair law (laws/pair_elastic.hpp); unlinked pairs keep compression only, with Coulomb
+// friction; the pair's share of the Love average q S (sigma n n + tau n t) / V goes to both
+// elements (equal q, so the same share).
+void Simulation::pair_stress() {
+  const std::size_t P = p_.size();
+  double work = 0;
+  for (std::size_t k = 0; k < P; ++k) {
+    const auto i = p_.i[k], j = p_.j[k];
+    const double s0 = p_.sigma[k], t0 = p_.tau[k];
+    const double dr_r = p_.dr_r[k], dl_r = p_.dl_r[k];
+    double s = s0 + p_.stiffness[k] * dr_r + p_.mb_i[k] * e_.dsigma_mean[i] +
+               p_.mb_j[k] * e_.dsigma_mean[j];
+    double t = t0 + p_.stiffness[k] * dl_r;
+    if (!p_.linked[k]) law::CoulombContact{p_.friction[k]}.limit(s, t);
+    p_.sigma[k] = s;
+    p_.tau[k] = t;
+    work += p_.area[k] * p_.r[k] * (0.5 * (s0 + s) * dr_r + 0.5 * (t0 + t) * dl_r);
+    const double nx = p_.nx[k], ny = p_.ny[k], w = p_.love_weight[k];
+    const double cxx = w * (s * nx * nx - t * nx * ny);
+    const double cyy = w * (s * ny * ny + t * nx * ny);
+    const double cxy = w * (s * nx * ny + 0.5 * t * (nx * nx - ny * ny));
+    e_.sxx[i] += cxx;
+    e_.syy[i] += cyy;
+    e_.sxy[i] += cxy;
+    e_.sxx[j] += cxx;
+    e_.syy[j] += cyy;
+    e_.sxy[j] += cxy;
+  }
+  energy_.internal_work += work;
+}
+
+// Love stress of the platen rows includes the platen reaction acting at the arm sqrt(3) d / 4
+// (model.md 11.4): sigma_ab += arm_a F_b / V, symmetrised.
+void Simulation::love_stress() {
+  if (!stages_.platens) return;
+  for (const auto* row : {&top_row_, &bottom_row_}) {
+    const double arm = row == &top_row_ ? platen_arm_ : -platen_arm_;
+    for (const auto i : *row) {
+      e_.syy[i] += arm * e_.platen_fy[i] / e_.volume[i];
+      e_.sxy[i] += 0.5 * arm * e_.platen_fx[i] / e_.volume[i];
+    }
+  }
+}
+
+// Radial return of plastic elements (laws/nikolaevskiy.hpp), then every pair of a plastic element
+// takes the q-weighted (here: arithmetic) mean of the two elements' scaled values (Newton 3,
+// model.md 4.4).
+void Simulation::plasticity() {
+  const Material& m = materials_[0];
+  const law::Nikolaevskiy rule{m.shear_modulus_Pa, m.bulk_modulus_Pa, m.internal_friction,
+                               m.dilatancy, m.yield_stress_Pa};
+  const bool strain = stages_.plane_strain;
+  for (const auto i : plastic_elements_) {
+    const double szz = strain ? e_.szz[i] : 0.0;
+    const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], szz, e_.sxy[i]);
+    const double tau = inv.eq_Pa / std::sqrt(3.0);
+    const auto r = strain ? rule.plane_strain(inv.mean_Pa, tau, 0.0)
+                          : rule.plane_stress(inv.mean_Pa, tau, 0.0);
+    e_.ret_m[i] = r.M;
+    e_.ret_mean_tr[i] = inv.mean_Pa;
+    e_.ret_mean_fin[i] = r.mean_fin_Pa;
+    if (!r.yielded) continue;
+    const double mt = inv.mean_Pa, mf = r.mean_fin_Pa, M = r.M;
+    e_.sxx[i] = (e_.sxx[i] - mt) * M + mf;
+    e_.syy[i] = (e_.syy[i] - mt) * M + mf;
+    e_.sxy[i] *= M;
+    if (strain) e_.szz[i] = (e_.szz[i] - mt) * M + mf;
+    e_.gamma_p[i] += r.d_gamma_p;
+    e_.theta_p[i] += r.d_theta_p;
+  }
+  for (const auto k : plastic_pairs_) {
+    const auto i = p_.i[k], j = p_.j[k];
+    const double s = p_.sigma[k];
+    const double si = (s - e_.ret_mean_tr[i]) * e_.ret_m[i] + e_.ret_mean_fin[i];
+    const double sj = (s - e_.ret_mean_tr[j]) * e_.ret_m[j] + e_.ret_mean_fin[j];
+    p_.sigma[k] = 0.5 * (si + sj);
+    p_.tau[k] *= 0.5 * (e_.ret_m[i] + e_.ret_m[j]);
+  }
+  for (const auto i : plastic_elements_) {
+    e_.ret_m[i] = 1;
+    e_.ret_mean_tr[i] = e_.ret_mean_fin[i] = 0;
+  }
+}
+
+// Drucker-Prager per linked pair on the stress interpolated to the contact point (equal q: the
+// mean of the two element tensors); a broken pair keeps only compression and friction.
+void Simulation::fracture() {
+  const bool strain = stages_.plane_strain;
+  const std::size_t P = p_.size();
+  for (std::size_t k = 0; k < P; ++k) {
+    if (!p_.linked[k] || !p_.breakable[k]) continue;
+    const auto i = p_.i[k], j = p_.j[k];
+    const double szz = strain ? 0.5 * (e_.szz[i] + e_.szz[j]) : 0.0;
+    const auto inv = law::StressInvariants::of(0.5 * (e_.sxx[i] + e_.sxx[j]),
+                                               0.5 * (e_.syy[i] + e_.syy[j]), szz,
+                                               0.5 * (e_.sxy[i] + e_.sxy[j]));
+    const double dp = law::DruckerPrager{p_.strength_ratio[k]}.equivalent(inv.mean_Pa, inv.eq_Pa);
+    if (dp >= p_.strength[k]) {
+      p_.linked[k] = 0;
+      ++broken_;
+      law::CoulombContact{p_.friction[k]}.limit(p_.sigma[k], p_.tau[k]);
+    }
+  }
+}
+
+// Geometry at the new positions, then the pair forces F = S (sigma n + tau t) (+ viscous pair
+// damping on the relative velocity), equal and opposite on i and j, and torques q S tau on both.
+void Simulation::pair_forces() {
+  const bool damp = stages_.pair_damping;
+  const std::size_t P = p_.size();
+  double dissipated = 0;
+  for (std::size_t k = 0; k < P; ++k) {
+    const auto i = p_.i[k], j = p_.j[k];
+    const double dx = e_.x[j] + p_.shift_x[k] - e_.x[i], dy = e_.y[j] - e_.y[i];
+    const double r = std::sqrt(dx * dx + dy * dy);
+    const double nx = dx / r, ny = dy / r;
+    p_.nx[k] = nx;
+    p_.ny[k] = ny;
+    p_.r[k] = r;
+    const double S = p_.area[k];
+    double fn = S * p_.sigma[k], ft = S * p_.tau[k];
+    if (damp && (p_.linked[k] || p_.sigma[k] < 0)) {
+      const double dvx = e_.vx[j] - e_.vx[i], dvy = e_.vy[j] - e_.vy[i];
+      const double vn = dvx * nx + dvy * ny;
+      const double vt = -dvx * ny + dvy * nx - (e_.omega[i] + e_.omega[j]) * 0.5 * r;
+      const double c = p_.damping[k];
+      fn += c * vn;
+      ft += c * vt;
+      dissipated += c * (vn * vn + vt * vt);
+    }
+    const double fx = fn * nx - ft * ny, fy = fn * ny + ft * nx;
+    e_.fx[i] += fx;
+    e_.fy[i] += fy;
+    e_.fx[j] -= fx;
+    e_.fy[j] -= fy;
+    const double tq = 0.5 * r * ft;
+    e_.torque[i] += tq;
+    e_.torque[j] += tq;
+  }
+  energy_.damping_work += dissipated * dt_;
+}
+
+}  // namespace hca
