@@ -139,12 +139,9 @@ Scene resolve_scene(const ParamSet& given) {
 
   s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
   s.loading.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
-  s.loading.bonded_platens =
-      g.text("loading.platen", s.loading.sign > 0 ? "bonded" : "frictionless") == "bonded";
-  if (s.loading.sign > 0 && !s.loading.bonded_platens) {
-    throw InputError(g.where("loading.platen"), "loading.platen", "\"frictionless\"",
-                     "a tension test needs platens that hold the sample", "\"bonded\"");
-  }
+  // Platen rows follow the platen in y in both senses (they pull in tension); "bonded" also holds
+  // them in x.
+  s.loading.bonded_platens = g.text("loading.platen", "frictionless") == "bonded";
   const double cp = p_wave_speed(s.solid, s.plane);
   s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
 

@@ -136,8 +136,12 @@ CollapseResult collapse(const Table& t, const CollapseOptions& o) {
         c.fit.rows = R.rows;
         c.fit.x_column = "A_fluid*C_solid";
         c.fit.y_column = norm == "eq11" ? "(" + o.y_column + " - sigma_min_eq11)/(sigma_c - sigma_min_eq11)" : o.y_column;
-        c.fit.x_label = "A_fluid C_solid [Pa^1/2]";
-        c.fit.y_label = norm == "eq11" ? "(sigma - sigma_min)/(sigma_c - sigma_min) [-]" : o.y_column + " [Pa]";
+        const bool pl = c.name == "power_law";
+        c.fit.x_label = pl ? "A_fluid prod (z/zbar)^e [Pa]" : "A_fluid C_solid [Pa^1/2]";
+        for (auto& p : c.fit.params)
+            if (p.name == "x0") p.unit = pl ? "Pa" : "Pa^1/2";
+        c.fit.y_label = norm == "eq11" ? "(sigma - sigma_min)/(sigma_c - sigma_min) [-]"
+                                       : (o.y_column == "strength_Pa" ? std::string("strength") : o.y_column) + " [Pa]";
         c.rms_norm = std::sqrt(s.chi2 / static_cast<double>(n - s.n_free)) / yr;
     };
 

@@ -90,6 +90,17 @@ nlohmann::json spec_of(const FitResult& fit, const Table& table, const PlotOptio
 
 }  // namespace
 
+std::string python_with_matplotlib() {
+    std::vector<std::string> candidates;
+    if (const char* env = std::getenv("HCA_PYTHON"); env && *env) return env;
+    candidates = {"python3", "/usr/bin/python3"};
+    for (const auto& c : candidates) {
+        const std::string probe = fmt::format("{} -c 'import matplotlib' >/dev/null 2>&1", c);
+        if (std::system(probe.c_str()) == 0) return c;
+    }
+    throw FitError("no python3 with matplotlib found (tried python3, /usr/bin/python3; set HCA_PYTHON)");
+}
+
 nlohmann::json plot_spec(const FitResult& fit, const Table& table, const PlotOptions& o) {
     std::string title = o.title;
     if (title.empty()) {
@@ -126,8 +137,8 @@ void render_plot(const nlohmann::json& spec, const PlotOptions& o) {
     }
     const std::string script = plot_script_path(o);
     if (!std::ifstream(script)) throw FitError(fmt::format("plot script not found: {}", script));
-    const std::string cmd = fmt::format("python3 {} {} {}", shell_quote(script), shell_quote(json_path),
-                                        shell_quote(o.out_prefix));
+    const std::string cmd = fmt::format("{} {} {} {}", python_with_matplotlib(), shell_quote(script),
+                                        shell_quote(json_path), shell_quote(o.out_prefix));
     const int rc = std::system(cmd.c_str());
     if (rc != 0) throw FitError(fmt::format("plot script failed (status {}): {}", rc, cmd));
 }

@@ -28,6 +28,9 @@ nlohmann::json plot_spec(const CollapseResult& result, const Table& table, const
 /// Write PREFIX.plot.json and run the script; throws FitError if python fails.
 void render_plot(const nlohmann::json& spec, const PlotOptions& options);
 
+/// $HCA_PYTHON, else the first of python3, /usr/bin/python3 that can import matplotlib; throws FitError.
+std::string python_with_matplotlib();
+
 /// Script location used by render_plot.
 std::string plot_script_path(const PlotOptions& options);
 

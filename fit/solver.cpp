@@ -85,8 +85,13 @@ int gsl_f(const gsl_vector* t, void* data, gsl_vector* f) {
     auto* ctx = static_cast<Context*>(data);
     std::vector<double> u(ctx->c->size());
     for (std::size_t k = 0; k < u.size(); ++k) u[k] = ctx->c->t_to_u(k, gsl_vector_get(t, k));
-    if (f->stride != 1) return GSL_EBADFUNC;
-    ctx->residuals_u(u.data(), f->data);
+    if (f->stride == 1) {
+        ctx->residuals_u(u.data(), f->data);
+    } else {  // GSL's finite-difference Jacobian passes strided column views
+        std::vector<double> r(f->size);
+        ctx->residuals_u(u.data(), r.data());
+        for (std::size_t i = 0; i < r.size(); ++i) gsl_vector_set(f, i, r[i]);
+    }
     return GSL_SUCCESS;
 }
 

@@ -1,0 +1,28 @@
+# hca_sweep: parametric studies of scenes. Study files (factors, derived settings), expansion into
+# points with run ids, the SQLite results store, HDF5/XDMF fields, the local thread pool, the MPI
+# task farm and the `hca sweep|status|merge|export` commands.
+add_library(hca_sweep STATIC
+  expr.cpp
+  factors.cpp
+  study.cpp
+  design.cpp
+  store.cpp
+  store_view.cpp
+  merge.cpp
+  fields.cpp
+  progress.cpp
+  executor.cpp
+  mpi_farm.cpp
+  runner.cpp
+  sweep_cli.cpp
+)
+target_include_directories(hca_sweep PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hca_sweep PUBLIC hca_engine SQLite::SQLite3 ${HDF5_LIBRARIES} GSL::gsl
+                      fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::TOMLPP)
+target_include_directories(hca_sweep SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+find_package(Threads REQUIRED)
+target_link_libraries(hca_sweep PUBLIC Threads::Threads)
+if(MPI_FOUND)
+  target_link_libraries(hca_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(hca_sweep PUBLIC HCA_HAVE_MPI)
+endif()

@@ -1,0 +1,214 @@
+#include "fit/fit_cli.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "fit/collapse.hpp"
+#include "fit/error.hpp"
+#include "fit/fit_law.hpp"
+#include "fit/laws.hpp"
+#include "fit/plot.hpp"
+#include "fit/report.hpp"
+
+namespace hca::fit {
+namespace {
+
+double parse_double(const std::string& s, const std::string& what) {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size()) throw FitError(fmt::format("{}: '{}' is not a number", what, s));
+    return v;
+}
+
+struct Args {
+    std::string data, study, law, x, y, sigma, json_out, residuals_out, normalize = "auto";
+    std::vector<std::string> fix, bound;
+    int bootstrap = 0, starts = 6;
+    std::uint64_t seed = 1;
+    bool drop = false;
+    // plot
+    std::string fit_json, series, out;
+};
+
+Table load(const Args& a, const CliHooks& h) {
+    if (!a.data.empty() && !a.study.empty()) throw FitError("give either --data or STUDY, not both");
+    if (!a.data.empty()) return read_csv(a.data);
+    if (!a.study.empty() && h.load_study) return h.load_study(a.study);
+    throw FitError("no input: give --data FILE.csv");
+}
+
+FitOptions fit_options(const Args& a) {
+    FitOptions o;
+    o.x_column = a.x;
+    o.y_column = a.y;
+    o.sigma_column = a.sigma;
+    for (const auto& f : a.fix) o.fixed.insert(parse_fix(f));
+    for (const auto& b : a.bound) o.bounds.insert(parse_bound(b));
+    o.n_random_starts = a.starts;
+    o.seed = a.seed;
+    o.bootstrap = a.bootstrap;
+    o.bootstrap_seed = a.seed;
+    o.drop_nonfinite = a.drop;
+    return o;
+}
+
+CollapseOptions collapse_options(const Args& a) {
+    CollapseOptions o;
+    if (!a.y.empty()) o.y_column = a.y;
+    o.normalize = a.normalize;
+    o.n_random_starts = a.starts;
+    o.seed = a.seed;
+    o.drop_nonfinite = a.drop;
+    if (!a.fix.empty() || !a.bound.empty() || !a.x.empty() || !a.sigma.empty() || a.bootstrap > 0)
+        throw FitError("--fix, --bound, --x, --sigma and --bootstrap do not apply to law 'collapse'");
+    return o;
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+    if (path == "-") {
+        std::cout << j.dump(2) << '\n';
+        return;
+    }
+    std::ofstream out(path);
+    if (!out) throw FitError(fmt::format("{}: cannot write file", path));
+    out << j.dump(2) << '\n';
+}
+
+void write_residuals(const std::string& path, const FitResult& r) {
+    std::vector<double> row;
+    for (std::size_t i = 0; i < r.x.size(); ++i) row.push_back(static_cast<double>(i < r.rows.size() ? r.rows[i] : i));
+    write_csv(path, {"row", "x", "y", "y_fit", "residual"}, {row, r.x, r.y, r.yfit, r.residuals});
+}
+
+void add_common(CLI::App* s, Args& a, const CliHooks& h) {
+    s->add_option("--data", a.data, "CSV table of runs (header line with column names)");
+    if (h.load_study) s->add_option("study", a.study, "study file whose runs are read from the store");
+    s->add_option("--law", a.law, "law: logistic, dilatancy, shear or collapse")->required();
+    s->add_option("--x", a.x, "x column (default: logistic a_fluid_Pa, dilatancy loading.normal_stress, shear "
+                              "a_fluid_shear_Pa)");
+    s->add_option("--y", a.y, "y column (default strength_Pa)");
+    s->add_option("--fix", a.fix, "fix a parameter: name=value (repeatable)");
+    s->add_option("--bound", a.bound, "bound a parameter: name=lo:hi (repeatable)");
+    s->add_option("--seed", a.seed, "seed of the random starts and of the bootstrap (default 1)");
+    s->add_option("--starts", a.starts, "number of random starts besides DIRECT-L and the guess (default 6)");
+    s->add_option("--normalize", a.normalize, "collapse only: auto, none or eq11 (default auto)");
+    s->add_flag("--drop-nonfinite", a.drop, "drop rows with missing/invalid values instead of failing");
+}
+
+template <class F>
+void guarded(const char* cmd, F&& f) {
+    try {
+        f();
+    } catch (const CLI::Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        std::cerr << "hca " << cmd << ": error: " << e.what() << '\n';
+        throw CLI::RuntimeError(2);
+    }
+}
+
+}  // namespace
+
+std::pair<std::string, double> parse_fix(const std::string& s) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) throw FitError(fmt::format("--fix '{}': expected name=value", s));
+    return {s.substr(0, eq), parse_double(s.substr(eq + 1), fmt::format("--fix {}", s))};
+}
+
+std::pair<std::string, std::pair<double, double>> parse_bound(const std::string& s) {
+    const auto eq = s.find('=');
+    const auto colon = s.find(':', eq == std::string::npos ? 0 : eq);
+    if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
+        throw FitError(fmt::format("--bound '{}': expected name=lo:hi", s));
+    const std::string what = fmt::format("--bound {}", s);
+    return {s.substr(0, eq),
+            {parse_double(s.substr(eq + 1, colon - eq - 1), what), parse_double(s.substr(colon + 1), what)}};
+}
+
+void add_cli(CLI::App& app, const CliHooks& hooks) {
+    auto fa = std::make_shared<Args>();
+    CLI::App* fit = app.add_subcommand("fit", "fit a strength law (eqs. 13-15) or the collapse of eq. 12 to a table");
+    add_common(fit, *fa, hooks);
+    fit->add_option("--sigma", fa->sigma, "column of per-point standard deviations (default: unweighted)");
+    fit->add_option("--bootstrap", fa->bootstrap, "number of case-resampling bootstrap refits (default 0)");
+    fit->add_option("--json", fa->json_out, "write the result as JSON ('-' = stdout)");
+    fit->add_option("--residuals", fa->residuals_out, "write row, x, y, y_fit, residual as CSV");
+    fit->callback([fa, hooks] {
+        guarded("fit", [&] {
+            const Table t = load(*fa, hooks);
+            if (fa->law == "collapse") {
+                const CollapseResult r = collapse(t, collapse_options(*fa));
+                std::cout << format_table(r);
+                if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
+                if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r.candidates.front().fit);
+                return;
+            }
+            const FitResult r = fit_law(fa->law, t, fit_options(*fa));
+            std::cout << format_table(r);
+            if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
+            if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r);
+        });
+    });
+
+    auto pa = std::make_shared<Args>();
+    CLI::App* plot = app.add_subcommand("plot", "plot data and a fitted law to PREFIX.png and PREFIX.svg");
+    add_common(plot, *pa, hooks);
+    plot->add_option("--fit", pa->fit_json, "use the parameters of this fit JSON instead of fitting");
+    plot->add_option("--series", pa->series, "one colour per distinct value of this column (e.g. loading.strain_rate)");
+    plot->add_option("--out", pa->out, "output prefix (default fit_<law>)");
+    plot->callback([pa, hooks] {
+        guarded("plot", [&] {
+            const Table t = load(*pa, hooks);
+            PlotOptions po;
+            po.series_column = pa->series;
+            po.out_prefix = pa->out.empty() ? "fit_" + pa->law : pa->out;
+            if (pa->law == "collapse") {
+                if (!pa->fit_json.empty())
+                    std::cerr << "hca plot: note: --fit is ignored for law 'collapse' (the collapse is recomputed)\n";
+                const CollapseResult r = collapse(t, collapse_options(*pa));
+                render_plot(plot_spec(r, t, po), po);
+            } else if (!pa->fit_json.empty()) {
+                std::ifstream in(pa->fit_json);
+                if (!in) throw FitError(fmt::format("{}: cannot open file", pa->fit_json));
+                nlohmann::json j;
+                try {
+                    in >> j;
+                } catch (const nlohmann::json::exception& e) {
+                    throw FitError(fmt::format("{}: not valid JSON: {}", pa->fit_json, e.what()));
+                }
+                FitResult r = result_from_json(j);
+                if (r.law != pa->law)
+                    throw FitError(fmt::format("{} holds law '{}', not '{}'", pa->fit_json, r.law, pa->law));
+                const LawInfo& law = find_law(r.law);
+                std::string xc = pa->x, yc = pa->y;
+                if (xc.empty()) xc = j.contains("columns") ? j["columns"].value("x", law.x_column) : law.x_column;
+                if (yc.empty()) yc = j.contains("columns") ? j["columns"].value("y", law.y_column) : law.y_column;
+                const auto xa = t.column(xc), ya = t.column(yc);
+                for (std::size_t i = 0; i < xa.size(); ++i)
+                    if (std::isfinite(xa[i]) && std::isfinite(ya[i]) && (!law.positive_x || xa[i] > 0.0)) {
+                        r.x.push_back(xa[i]);
+                        r.y.push_back(ya[i]);
+                        r.rows.push_back(i);
+                    }
+                r.x_column = xc;
+                r.y_column = yc;
+                r.x_label = xc == law.x_column ? law.x_label : xc;
+                r.y_label = yc == law.y_column ? law.y_label : yc;
+                for (auto& p : r.params)
+                    for (const auto& s : law.specs({1.0, 2.0}, {1.0, 2.0}))
+                        if (s.name == p.name) p.unit = s.unit;
+                render_plot(plot_spec(r, t, po), po);
+            } else {
+                const FitResult r = fit_law(pa->law, t, fit_options(*pa));
+                render_plot(plot_spec(r, t, po), po);
+            }
+            std::cout << "wrote " << po.out_prefix << ".png and " << po.out_prefix << ".svg\n";
+        });
+    });
+}
+
+}  // namespace hca::fit

@@ -1,0 +1,310 @@
+// SQLite store: connection, writer lock, schema and migrations, design, sessions, run records.
+#include "sweep/store.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+
+namespace hca::sweep {
+
+namespace {
+
+[[noreturn]] void sql_fail(sqlite3* db, const std::string& what) {
+  throw std::runtime_error(fmt::format("results store: {}: {}", what, db ? sqlite3_errmsg(db) : "?"));
+}
+
+// Schema migrations: kMigrations[v] brings a database from user_version v to v + 1.
+const std::vector<std::string> kMigrations = {
+    R"sql(
+CREATE TABLE study (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  name TEXT NOT NULL, file TEXT NOT NULL, text TEXT NOT NULL, text_hash TEXT NOT NULL,
+  design_hash TEXT NOT NULL, columns TEXT NOT NULL, settings TEXT NOT NULL,
+  created_at TEXT NOT NULL, updated_at TEXT NOT NULL);
+CREATE TABLE points (
+  idx INTEGER PRIMARY KEY, run_id TEXT NOT NULL, params TEXT NOT NULL);
+CREATE INDEX points_run_id ON points(run_id);
+CREATE TABLE runs (
+  run_id TEXT PRIMARY KEY, scene TEXT NOT NULL, status TEXT NOT NULL DEFAULT 'pending',
+  message TEXT, wall_s REAL, attempts INTEGER NOT NULL DEFAULT 0, session INTEGER,
+  started_at TEXT, finished_at TEXT, worker TEXT, threads INTEGER,
+  code_version TEXT, model_version TEXT, host TEXT, provenance TEXT,
+  failed_outcomes TEXT, fields_file TEXT);
+CREATE TABLE outcomes (
+  run_id TEXT NOT NULL, name TEXT NOT NULL, value REAL,
+  PRIMARY KEY (run_id, name)) WITHOUT ROWID;
+CREATE TABLE series (
+  run_id TEXT NOT NULL, name TEXT NOT NULL, idx INTEGER NOT NULL, value REAL,
+  PRIMARY KEY (run_id, name, idx)) WITHOUT ROWID;
+CREATE TABLE sessions (
+  id INTEGER PRIMARY KEY, started_at TEXT NOT NULL, finished_at TEXT, info TEXT NOT NULL);
+)sql",
+};
+
+}  // namespace
+
+std::string now_utc() {
+  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// ---- Stmt ----
+Stmt::Stmt(sqlite3* db, const std::string& sql) : db_(db) {
+  if (sqlite3_prepare_v2(db, sql.c_str(), int(sql.size()), &st_, nullptr) != SQLITE_OK)
+    sql_fail(db, "prepare \"" + sql.substr(0, 60) + "\"");
+}
+Stmt::~Stmt() { sqlite3_finalize(st_); }
+Stmt& Stmt::bind(int i, const std::string& v) {
+  sqlite3_bind_text(st_, i, v.c_str(), int(v.size()), SQLITE_TRANSIENT);
+  return *this;
+}
+Stmt& Stmt::bind(int i, double v) {
+  sqlite3_bind_double(st_, i, v);
+  return *this;
+}
+Stmt& Stmt::bind(int i, std::int64_t v) {
+  sqlite3_bind_int64(st_, i, v);
+  return *this;
+}
+Stmt& Stmt::bind_null(int i) {
+  sqlite3_bind_null(st_, i);
+  return *this;
+}
+bool Stmt::step() {
+  const int rc = sqlite3_step(st_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  sql_fail(db_, "step");
+}
+void Stmt::reset() {
+  sqlite3_reset(st_);
+  sqlite3_clear_bindings(st_);
+}
+std::string Stmt::text(int c) const {
+  const auto* p = sqlite3_column_text(st_, c);
+  return p ? reinterpret_cast<const char*>(p) : "";
+}
+double Stmt::real(int c) const { return sqlite3_column_double(st_, c); }
+std::int64_t Stmt::integer(int c) const { return sqlite3_column_int64(st_, c); }
+bool Stmt::is_null(int c) const { return sqlite3_column_type(st_, c) == SQLITE_NULL; }
+int Stmt::columns() const { return sqlite3_column_count(st_); }
+std::string Stmt::name(int c) const { return sqlite3_column_name(st_, c); }
+
+// ---- Store ----
+Store::Store(const std::string& path, Mode mode) : path_(path) {
+  if (mode == Mode::write) {
+    const auto dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+    const std::string lock = path + ".lock";
+    lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock_fd_ < 0) throw std::runtime_error("results store: cannot create " + lock);
+    if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      throw std::runtime_error("results store " + path +
+                               ": another hca process is writing it (lock " + lock + " is held)");
+    }
+  } else if (!std::filesystem::exists(path)) {
+    throw std::runtime_error("results store " + path + " does not exist (run `hca sweep` first)");
+  }
+  const int flags = mode == Mode::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+                                        : SQLITE_OPEN_READONLY;
+  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
+    sql_fail(db_, "open " + path);
+  sqlite3_busy_timeout(db_, 30000);
+  if (mode == Mode::write) {
+    exec("PRAGMA journal_mode=WAL");
+    exec("PRAGMA synchronous=NORMAL");
+    exec("PRAGMA foreign_keys=ON");
+    migrate();
+  } else {
+    Stmt v(db_, "PRAGMA user_version");
+    v.step();
+    if (v.integer(0) != kSchemaVersion)
+      throw std::runtime_error(fmt::format("results store {}: schema version {} (this hca reads {}; "
+                                           "open it once with `hca sweep` to migrate)",
+                                           path, v.integer(0), kSchemaVersion));
+  }
+}
+
+Store::~Store() {
+  if (db_) sqlite3_close(db_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+void Store::exec(const std::string& sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string m = err ? err : "?";
+    sqlite3_free(err);
+    throw std::runtime_error("results store " + path_ + ": " + m + " in \"" + sql.substr(0, 80) + "\"");
+  }
+}
+
+void Store::migrate() {
+  Stmt v(db_, "PRAGMA user_version");
+  v.step();
+  const auto have = v.integer(0);
+  v.reset();
+  if (have > std::int64_t(kMigrations.size()))
+    throw std::runtime_error(fmt::format("results store {}: schema version {} is newer than this hca ({})",
+                                         path_, have, kMigrations.size()));
+  for (auto ver = std::size_t(have); ver < kMigrations.size(); ++ver) {
+    transaction([&] {
+      exec(kMigrations[ver]);
+      exec(fmt::format("PRAGMA user_version = {}", ver + 1));
+    });
+  }
+}
+
+std::optional<StoredStudy> Store::study() {
+  Stmt s(db_, "SELECT name, file, text_hash, design_hash, columns FROM study WHERE id = 1");
+  if (!s.step()) return std::nullopt;
+  StoredStudy r{s.text(0), s.text(1), s.text(2), s.text(3), {}};
+  r.columns = nlohmann::json::parse(s.text(4)).get<std::vector<std::string>>();
+  return r;
+}
+
+void Store::write_design(const Study& st, const Design& d) {
+  const nlohmann::json settings = {{"policy", st.policy},
+                                   {"retries", st.retries},
+                                   {"snapshot_strains", st.snapshot_strains},
+                                   {"fields", st.fields},
+                                   {"series", st.series},
+                                   {"base_file", st.base_file},
+                                   {"description", st.description}};
+  transaction([&] {
+    Stmt up(db_, R"(INSERT INTO study (id, name, file, text, text_hash, design_hash, columns, settings,
+                      created_at, updated_at) VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?8)
+                    ON CONFLICT(id) DO UPDATE SET name = ?1, file = ?2, text = ?3, text_hash = ?4,
+                      design_hash = ?5, columns = ?6, settings = ?7, updated_at = ?8)");
+    up.bind(1, st.name).bind(2, st.file).bind(3, st.text).bind(4, sha256_hex(st.text))
+        .bind(5, d.hash).bind(6, nlohmann::json(d.columns).dump()).bind(7, settings.dump())
+        .bind(8, now_utc());
+    up.run();
+    exec("DELETE FROM points");
+    Stmt pt(db_, "INSERT INTO points (idx, run_id, params) VALUES (?1, ?2, ?3)");
+    for (const auto& p : d.points) {
+      pt.bind(1, std::int64_t(p.index)).bind(2, p.run_id).bind(3, p.values.dump());
+      pt.run();
+    }
+    Stmt run(db_, "INSERT OR IGNORE INTO runs (run_id, scene) VALUES (?1, ?2)");
+    for (std::size_t i : d.run_points) {
+      run.bind(1, d.points[i].run_id).bind(2, d.points[i].scene.resolved.dump());
+      run.run();
+    }
+    // Runs of an earlier design that no point refers to any more are dropped with their data.
+    exec("DELETE FROM outcomes WHERE run_id NOT IN (SELECT run_id FROM points)");
+    exec("DELETE FROM series WHERE run_id NOT IN (SELECT run_id FROM points)");
+    exec("DELETE FROM runs WHERE run_id NOT IN (SELECT run_id FROM points)");
+  });
+}
+
+std::map<std::string, std::string> Store::run_statuses() {
+  std::map<std::string, std::string> m;
+  Stmt s(db_, "SELECT run_id, status FROM runs");
+  while (s.step()) m[s.text(0)] = s.text(1);
+  return m;
+}
+
+int Store::begin_session(const nlohmann::json& info) {
+  int id = 0;
+  transaction([&] {
+    Stmt s(db_, "INSERT INTO sessions (started_at, info) VALUES (?1, ?2)");
+    s.bind(1, now_utc()).bind(2, info.dump());
+    s.run();
+    id = int(sqlite3_last_insert_rowid(db_));
+  });
+  return id;
+}
+
+void Store::end_session(int session) {
+  transaction([&] {
+    Stmt s(db_, "UPDATE sessions SET finished_at = ?1 WHERE id = ?2");
+    s.bind(1, now_utc()).bind(2, std::int64_t(session));
+    s.run();
+  });
+}
+
+void Store::mark_running(const std::vector<std::string>& ids, int session) {
+  transaction([&] {
+    Stmt s(db_, "UPDATE runs SET status = 'running', started_at = ?1, session = ?2 WHERE run_id = ?3");
+    for (const auto& id : ids) {
+      s.bind(1, now_utc()).bind(2, std::int64_t(session)).bind(3, id);
+      s.run();
+    }
+  });
+}
+
+void Store::record(const TaskResult& r, int session, bool store_series) {
+  const bool good = is_finished(r.status);
+  transaction([&] {
+    {
+      Stmt del(db_, "DELETE FROM outcomes WHERE run_id = ?1");
+      del.bind(1, r.task.run_id);
+      del.run();
+      Stmt dels(db_, "DELETE FROM series WHERE run_id = ?1");
+      dels.bind(1, r.task.run_id);
+      dels.run();
+    }
+    if (good) {
+      // Only a finished run's outcomes are results; a failed run keeps them as diagnostics in
+      // runs.failed_outcomes, so no partial value ever appears in the results view.
+      Stmt o(db_, "INSERT INTO outcomes (run_id, name, value) VALUES (?1, ?2, ?3)");
+      for (const auto& [name, v] : r.outcomes.items()) {
+        if (v.is_string()) continue;  // status, stop_reason: in runs
+        o.bind(1, r.task.run_id).bind(2, name);
+        if (v.is_number()) o.bind(3, v.get<double>());
+        else if (v.is_boolean()) o.bind(3, v.get<bool>() ? 1.0 : 0.0);
+        else o.bind_null(3);
+        o.run();
+      }
+      if (store_series) {
+        Stmt s(db_, "INSERT INTO series (run_id, name, idx, value) VALUES (?1, ?2, ?3, ?4)");
+        for (std::size_t row = 0; row < r.series.rows.size(); ++row)
+          for (std::size_t c = 0; c < r.series.columns.size() && c < r.series.rows[row].size(); ++c) {
+            s.bind(1, r.task.run_id).bind(2, r.series.columns[c]).bind(3, std::int64_t(row));
+            const double v = r.series.rows[row][c];
+            if (std::isfinite(v)) s.bind(4, v);
+            else s.bind_null(4);
+            s.run();
+          }
+      }
+    }
+    Stmt u(db_, R"(UPDATE runs SET status = ?1, message = ?2, wall_s = ?3, attempts = ?4,
+                     session = ?5, finished_at = ?6, worker = ?7, threads = 1, code_version = ?8,
+                     model_version = ?9, host = ?10, provenance = ?11, failed_outcomes = ?12,
+                     fields_file = ?13 WHERE run_id = ?14)");
+    const auto& pv = r.provenance;
+    auto str = [&](const char* k) { return pv.contains(k) ? pv[k].get<std::string>() : std::string(); };
+    u.bind(1, r.status).bind(2, r.message).bind(3, r.wall_s).bind(4, std::int64_t(r.task.attempt))
+        .bind(5, std::int64_t(session)).bind(6, now_utc()).bind(7, r.worker)
+        .bind(8, str("code_version")).bind(9, str("model_version")).bind(10, str("host"))
+        .bind(11, pv.dump());
+    if (good) u.bind_null(12);
+    else u.bind(12, r.outcomes.dump());
+    if (r.fields_file.empty() || !good) u.bind_null(13);
+    else u.bind(13, r.fields_file);
+    u.bind(14, r.task.run_id);
+    u.run();
+  });
+}
+
+std::string Store::integrity_check() {
+  Stmt s(db_, "PRAGMA integrity_check");
+  std::string out;
+  while (s.step()) out += (out.empty() ? "" : "; ") + s.text(0);
+  return out;
+}
+
+}  // namespace hca::sweep

@@ -1,0 +1,257 @@
+// Reading a study file: [study] settings, the base scene, [variables], [[factor]]s and [derive].
+#include "sweep/study.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace hca::sweep {
+namespace {
+
+[[noreturn]] void fail(const SourceLoc& w, const std::string& key, const std::string& value,
+                       const std::string& problem, const std::string& fix) {
+  throw InputError(w, key, value, problem, fix);
+}
+
+void read_settings(Study& st, const toml::table& t, const std::string& file) {
+  static const std::set<std::string> known{"name",    "description", "policy", "retries",
+                                           "snapshot_strains", "fields", "series"};
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (!known.count(key))
+      fail(loc_of(v, file), "study." + key, "", "unknown study setting",
+           "name, description, policy, retries, snapshot_strains, fields, series");
+  }
+  if (const auto* n = t.get("name")) {
+    auto s = n->value<std::string>();
+    static const std::regex ok("[A-Za-z0-9][A-Za-z0-9._-]*");
+    if (!s || !std::regex_match(*s, ok))
+      fail(loc_of(*n, file), "study.name", s ? "\"" + *s + "\"" : "", "not a valid study name",
+           "letters, digits, '.', '_', '-' (it names the results folder)");
+    st.name = *s;
+  }
+  if (const auto* n = t.get("description")) {
+    auto s = n->value<std::string>();
+    if (!s) fail(loc_of(*n, file), "study.description", "", "expected a string", "a string");
+    st.description = *s;
+  }
+  if (const auto* n = t.get("policy")) {
+    auto s = n->value<std::string>();
+    if (!s || (*s != "continue" && *s != "abort" && *s != "retry"))
+      fail(loc_of(*n, file), "study.policy", s ? "\"" + *s + "\"" : "", "unknown failure policy",
+           "\"continue\", \"abort\" or \"retry\" (with retries = N)");
+    st.policy = *s;
+  }
+  if (const auto* n = t.get("retries")) {
+    auto i = n->value_exact<std::int64_t>();
+    if (!i || *i < 1 || *i > 100)
+      fail(loc_of(*n, file), "study.retries", "", "expected an integer in [1, 100]", "retries = 2");
+    if (st.policy != "retry")
+      fail(loc_of(*n, file), "study.retries", std::to_string(*i), "retries needs policy = \"retry\"",
+           "policy = \"retry\"");
+    st.retries = int(*i);
+  } else if (st.policy == "retry") {
+    fail(loc_of(t, file), "study.retries", "", "policy = \"retry\" needs a number of retries",
+         "retries = 2");
+  }
+  if (const auto* n = t.get("snapshot_strains")) {
+    const auto* a = n->as_array();
+    if (!a) fail(loc_of(*n, file), "study.snapshot_strains", "", "expected an array", "[0.001, 0.002]");
+    double last = 0;
+    for (const auto& e : *a) {
+      auto d = e.value<double>();
+      if (!d || !e.is_number() || !(*d > last))
+        fail(loc_of(e, file), "study.snapshot_strains", "", "strains must be positive and ascending",
+             "e.g. [0.001, 0.002, 0.003] (axial strain magnitudes)");
+      st.snapshot_strains.push_back(*d);
+      last = *d;
+    }
+    st.fields = true;
+  }
+  if (const auto* n = t.get("fields")) {
+    auto b = n->value_exact<bool>();
+    if (!b) fail(loc_of(*n, file), "study.fields", "", "expected a boolean", "true or false");
+    st.fields = *b;
+  }
+  if (const auto* n = t.get("series")) {
+    auto b = n->value_exact<bool>();
+    if (!b) fail(loc_of(*n, file), "study.series", "", "expected a boolean", "true or false");
+    st.series = *b;
+  }
+}
+
+void read_variables(Study& st, const toml::table& t, const std::string& file) {
+  static const std::regex ident("[A-Za-z_][A-Za-z0-9_]*");
+  for (const auto& [k, v] : t) {
+    const std::string name(k.str());
+    const SourceLoc w = loc_of(v, file);
+    if (!std::regex_match(name, ident))
+      fail(w, name, "", "a variable name is an identifier without dots",
+           "e.g. a_fluid = \"A_fluid, Pa\"");
+    std::string doc;
+    if (auto s = v.value<std::string>()) doc = *s;
+    else fail(w, name, "", "a variable is declared with its description", "a_fluid = \"A_fluid (Pa)\"");
+    st.variables[name] = doc;
+  }
+}
+
+void flatten(const toml::table& t, const std::string& prefix,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = v.as_table()) flatten(*sub, key, out);
+    else out.emplace_back(key, &v);
+  }
+}
+
+void read_derive(Study& st, const toml::table& t, const std::string& file,
+                 const std::map<std::string, SourceLoc>& swept) {
+  std::vector<std::pair<std::string, const toml::node*>> flat;
+  flatten(t, "", flat);
+  std::vector<Derived> pending;
+  for (const auto& [key, node] : flat) {
+    const SourceLoc w = loc_of(*node, file);
+    check_key(st, key, w);
+    if (st.is_variable(key))
+      fail(w, key, "", "a derived setting sets a scene key, not a variable", "a scene key such as solid.permeability");
+    const ParamSpec* spec = find_param_spec(key);
+    if (spec->type != ParamType::real && spec->type != ParamType::integer)
+      fail(w, key, "", "a derived setting must be numeric", "a real or integer scene key");
+    if (auto it = swept.find(key); it != swept.end())
+      fail(w, key, "", "is set by a factor at " + it->second.str() + " and derived here",
+           "either sweep it or derive it, not both");
+    auto text = node->value<std::string>();
+    if (!text) fail(w, key, "", "a derived setting is an expression in a string",
+                    "\"sample.width / 40\"");
+    Derived d{key, Expr{}, w};
+    try {
+      d.expr = Expr::parse(*text);
+    } catch (const std::invalid_argument& e) {
+      fail(w, key, "\"" + *text + "\"", std::string("expression: ") + e.what(),
+           "numbers, scene keys, variables, + - * / ^ ( ), sqrt exp log log10 abs pow min max");
+    }
+    for (const auto& name : d.expr.names()) {
+      if (!st.is_variable(name) && !find_param_spec(name))
+        fail(w, key, "\"" + *text + "\"", "the expression uses an unknown name '" + name + "'",
+             "scene keys (e.g. sample.width) and the variables declared under [variables]");
+      if (st.is_variable(name) && !swept.count(name))
+        fail(w, key, "\"" + *text + "\"", "variable '" + name + "' is given no values",
+             "sweep it in a [[factor]] (e.g. kind = \"grid\", key = \"" + name + "\")");
+    }
+    pending.push_back(std::move(d));
+  }
+  // Dependency order: a derived key used by another is evaluated first.
+  std::set<std::string> targets, done;
+  for (const auto& d : pending) targets.insert(d.key);
+  while (!pending.empty()) {
+    bool progress = false;
+    for (auto it = pending.begin(); it != pending.end();) {
+      bool ready = true;
+      for (const auto& n : it->expr.names())
+        if (targets.count(n) && !done.count(n)) ready = false;
+      if (ready) {
+        done.insert(it->key);
+        st.derived.push_back(std::move(*it));
+        it = pending.erase(it);
+        progress = true;
+      } else {
+        ++it;
+      }
+    }
+    if (!progress) {
+      std::string cycle;
+      for (const auto& d : pending) cycle += (cycle.empty() ? "" : ", ") + d.key;
+      fail(pending.front().where, pending.front().key, "\"" + pending.front().expr.text() + "\"",
+           "derived settings depend on each other in a cycle (" + cycle + ")",
+           "derive each key from swept or base values");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> Study::columns() const {
+  std::vector<std::string> c;
+  for (const auto& f : factors)
+    for (const auto& k : f.keys) c.push_back(k);
+  for (const auto& d : derived) c.push_back(d.key);
+  return c;
+}
+
+Study read_study(const std::string& path) {
+  Study st;
+  st.file = path;
+  {
+    std::ifstream in(path);
+    if (!in) fail(SourceLoc{path, 0, 0}, "", "", "study file not found", "a readable TOML file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    st.text = ss.str();
+  }
+  st.name = std::filesystem::path(path).stem().string();
+  toml::table root;
+  try {
+    root = toml::parse(st.text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    fail(SourceLoc{path, int(b.line), int(b.column)}, "", "",
+         "TOML syntax error: " + std::string(e.description()), "valid TOML (see docs/sweep.md)");
+  }
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "study" && key != "base" && key != "factor" && key != "derive" && key != "variables")
+      fail(loc_of(v, path), key, "", "unknown top-level key of a study",
+           "[study], base = \"scene.toml\" or [base.*], [variables], [[factor]], [derive]");
+    if ((key == "study" || key == "derive" || key == "variables") && !v.is_table())
+      fail(loc_of(v, path), key, "", "must be a table", "[" + key + "]");
+  }
+  if (const auto* t = root["study"].as_table()) read_settings(st, *t, path);
+  if (const auto* t = root["variables"].as_table()) read_variables(st, *t, path);
+
+  const toml::node* base = root.get("base");
+  if (!base)
+    fail(SourceLoc{path, 1, 1}, "base", "", "a study needs a base scene",
+         "base = \"../scenes/uniaxial-dry.toml\" or inline tables [base.sample], [base.solid], ...");
+  if (auto s = base->value<std::string>()) {
+    std::filesystem::path p(*s);
+    if (p.is_relative()) p = std::filesystem::path(dir) / p;
+    st.base_file = p.lexically_normal().string();
+    if (!std::filesystem::exists(st.base_file))
+      fail(loc_of(*base, path), "base", "\"" + *s + "\"", "base scene file not found (" + st.base_file + ")",
+           "a scene file path relative to the study file");
+    st.base = read_scene_file(st.base_file);
+  } else if (const auto* t = base->as_table()) {
+    st.base.file = path;
+    read_scene_table(*t, path, st.base);
+  } else {
+    fail(loc_of(*base, path), "base", "", "base is a file name or a table of scene tables",
+         "base = \"scene.toml\" or [base.sample] ...");
+  }
+
+  std::map<std::string, SourceLoc> swept;
+  if (const auto* fn = root.get("factor")) {
+    const auto* arr = fn->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      fail(loc_of(*fn, path), "factor", "", "factors are an array of tables", "[[factor]] (double brackets)");
+    for (const auto& node : *arr) {
+      Factor f = read_factor(st, *node.as_table(), path, dir);
+      for (const auto& k : f.keys) {
+        if (auto it = swept.find(k); it != swept.end())
+          fail(f.where, k, "", "is already varied by the factor at " + it->second.str(),
+               "vary each key in one factor (use a zip group for keys that vary together)");
+        swept[k] = f.where;
+      }
+      st.factors.push_back(std::move(f));
+    }
+  }
+  if (const auto* t = root["derive"].as_table()) read_derive(st, *t, path, swept);
+  return st;
+}
+
+}  // namespace hca::sweep

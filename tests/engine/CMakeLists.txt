@@ -1,0 +1,12 @@
+add_executable(engine_tests
+  test_params.cpp test_laws.cpp test_patch.cpp test_elastic.cpp test_wave.cpp
+  test_strength.cpp test_plasticity.cpp test_conservation.cpp)
+target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(engine_tests PRIVATE hca_engine GTest::gtest_main)
+target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
+
+# The CLI's bad-input paths end the process with a message and exit code 2.
+add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:hca>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli_bad_input PROPERTIES LABELS engine)

@@ -1,0 +1,53 @@
+#pragma once
+// Building scenes in tests from key=value pairs, exactly as `--set` does.
+#include <algorithm>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "engine/params.hpp"
+#include "engine/scene.hpp"
+#include "engine/simulation.hpp"
+
+namespace hca::test {
+
+inline Scene scene_of(std::initializer_list<std::string> sets) {
+  ParamSet p;
+  p.file = "<test>";
+  for (const auto& s : sets) apply_override(p, s, "<test>");
+  return resolve_scene(p);
+}
+
+// Runs until the axial strain (loading sense) reaches `strain`; returns (strain, stress) samples.
+struct Curve {
+  std::vector<double> strain, stress, lateral;
+};
+inline Curve load_to(Simulation& sim, double strain, int every = 10) {
+  Curve c;
+  const double s = sim.scene().loading.sign;
+  while (s * sim.strain_yy() < strain) {
+    sim.step();
+    if (sim.steps() % every == 0) {
+      c.strain.push_back(s * sim.strain_yy());
+      c.stress.push_back(s * sim.sigma_yy_platens());
+      c.lateral.push_back(sim.strain_xx_mid());
+    }
+  }
+  return c;
+}
+
+// Least-squares slope of y(x) over x in [lo, hi].
+inline double slope(const std::vector<double>& x, const std::vector<double>& y, double lo, double hi) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] < lo || x[k] > hi) continue;
+    n += 1;
+    sx += x[k];
+    sy += y[k];
+    sxx += x[k] * x[k];
+    sxy += x[k] * y[k];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace hca::test

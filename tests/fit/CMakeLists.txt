@@ -1,0 +1,9 @@
+# fit_tests: GoogleTest suite of the hca_fit library (coverage, collapse, determinism, bad input).
+add_executable(fit_tests
+  test_coverage.cpp
+  test_collapse.cpp
+  test_inputs.cpp
+)
+target_link_libraries(fit_tests PRIVATE hca_fit GTest::gtest_main)
+target_compile_definitions(fit_tests PRIVATE HCA_FIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
