@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <stdexcept>
@@ -97,6 +98,7 @@ std::string Stmt::text(int c) const {
 double Stmt::real(int c) const { return sqlite3_column_double(st_, c); }
 std::int64_t Stmt::integer(int c) const { return sqlite3_column_int64(st_, c); }
 bool Stmt::is_null(int c) const { return sqlite3_column_type(st_, c) == SQLITE_NULL; }
+int Stmt::type(int c) const { return sqlite3_column_type(st_, c); }
 int Stmt::columns() const { return sqlite3_column_count(st_); }
 std::string Stmt::name(int c) const { return sqlite3_column_name(st_, c); }
 

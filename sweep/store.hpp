@@ -35,6 +35,7 @@ class Stmt {
   double real(int col) const;
   std::int64_t integer(int col) const;
   bool is_null(int col) const;
+  int type(int col) const;  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_NULL
   int columns() const;
   std::string name(int col) const;
 

@@ -1,0 +1,36 @@
+#pragma once
+// Element fields of a run at chosen moments, written to one HDF5 file per run with an XDMF sidecar
+// (layout in docs/sweep.md). Snapshots are captured in memory during the run (no HDF5 call happens
+// on the simulation thread) and written at its end under a temporary name, then renamed.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace hca {
+class Simulation;
+}
+
+namespace hca::sweep {
+
+struct Snapshot {
+  std::string label;  // "strain_0.001", ..., "end"
+  double time_s = 0, axial_strain = 0;
+  std::int64_t step = 0;
+  std::size_t count = 0;                              // elements
+  std::vector<double> xy;                             // count x 2
+  std::vector<std::pair<std::string, std::vector<double>>> fields;  // name -> count values
+};
+
+Snapshot capture(const Simulation& sim, const std::string& label);
+
+// Writes `h5` (and `h5` with extension .xmf) atomically. `attrs`: string/number root attributes.
+void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& snaps,
+                  const nlohmann::json& attrs);
+
+// The XDMF text for snapshots stored in the HDF5 file named `h5_name` (same folder).
+std::string xdmf_text(const std::string& h5_name, const std::vector<Snapshot>& snaps);
+
+}  // namespace hca::sweep

@@ -1,0 +1,297 @@
+// The sweep driver: expand, check the stored design, select the runs to do, farm them out and
+// record each result (this process's main thread is the only writer).
+#include "sweep/runner.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "sweep/design.hpp"
+#include "sweep/executor.hpp"
+#include "sweep/mpi_farm.hpp"
+#include "sweep/progress.hpp"
+#include "sweep/store.hpp"
+
+namespace hca::sweep {
+
+namespace fs = std::filesystem;
+
+Shard parse_shard(const std::string& text, const std::string& origin) {
+  Shard s;
+  char slash = 0;
+  std::size_t used = 0;
+  try {
+    const auto p = text.find('/');
+    if (p == std::string::npos) throw std::invalid_argument("no slash");
+    s.index = std::stoi(text.substr(0, p), &used);
+    if (used != p) throw std::invalid_argument("index");
+    const std::string n = text.substr(p + 1);
+    s.count = std::stoi(n, &used);
+    if (used != n.size()) throw std::invalid_argument("count");
+    slash = '/';
+  } catch (const std::exception&) {
+  }
+  if (slash != '/' || s.count < 1 || s.index < 0 || s.index >= s.count)
+    throw InputError(SourceLoc{origin, 0, 0}, "--shard", text, "not a shard i/n with 0 <= i < n",
+                     "e.g. --shard 0/4 ... --shard 3/4");
+  return s;
+}
+
+std::optional<Shard> shard_from_env() {
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  if (!id || !count) return std::nullopt;
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  const long i = std::atol(id) - (min ? std::atol(min) : 0);
+  return parse_shard(fmt::format("{}/{}", i, count), "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
+}
+
+std::string default_db(const std::string& name, const std::optional<Shard>& shard) {
+  if (shard && shard->count > 1)
+    return fmt::format("results/{}/shard-{}-of-{}.sqlite", name, shard->index, shard->count);
+  return fmt::format("results/{}/study.sqlite", name);
+}
+
+namespace {
+
+std::string values_text(const nlohmann::json& v) {
+  std::string s;
+  for (const auto& [k, x] : v.items()) s += (s.empty() ? "" : " ") + k + "=" + x.dump();
+  return s;
+}
+
+std::size_t stored_point_count(Store& s) {
+  Stmt q(s.db(), "SELECT COUNT(*) FROM points");
+  q.step();
+  return std::size_t(q.integer(0));
+}
+
+// Refuses to mix designs in one database unless --force (which fixes the new design).
+void check_design(const std::string& db, const Study& st, const Design& d, bool force, Progress* log) {
+  if (!fs::exists(db)) return;
+  Store r(db, Store::Mode::read);
+  const auto old = r.study();
+  if (!old) return;
+  if (old->design_hash != d.hash) {
+    if (force) {
+      if (log) log->note(fmt::format("hca sweep: the study changed since {} was started; --force: replacing "
+                                     "its design and rerunning every point", db));
+      return;
+    }
+    throw InputError(SourceLoc{st.file, 0, 0}, "", "",
+                     fmt::format("the study changed since its sweep started: {} now expands to {} points "
+                                 "(design {}), {} holds {} points (design {})",
+                                 st.file, d.points.size(), d.hash.substr(0, 12), db, stored_point_count(r),
+                                 old->design_hash.substr(0, 12)),
+                     "restore the study file, rerun with --force to replace the stored design (every "
+                     "point reruns), or give another --db");
+  }
+  if (old->text_hash != sha256_hex(st.text) && log)
+    log->note("hca sweep: the study file's text changed but its design did not; continuing");
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& o) {
+  MpiSession mpi_session;
+  const MpiContext& mpi = mpi_session.context();
+  std::unique_ptr<Executor> farm;
+  if (mpi.active && mpi.rank == 0 && !o.dry_run) farm = make_mpi_farm(mpi);  // stops workers on any exit
+
+  const Study st = read_study(o.study_file);
+  const Design d = expand(st);
+  std::optional<Shard> shard = o.shard ? o.shard : shard_from_env();
+  const std::string db = o.db.empty() ? default_db(st.name, shard) : o.db;
+  const fs::path results_dir = fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path();
+
+  if (mpi.active && mpi.rank > 0) {
+    if (!o.dry_run) mpi_worker(mpi, st, d, results_dir);
+    return 0;
+  }
+
+  // The distinct runs this invocation is responsible for, in design order.
+  std::vector<std::size_t> mine;
+  for (std::size_t k = 0; k < d.run_points.size(); ++k)
+    if (!shard || int(k % std::size_t(shard->count)) == shard->index) mine.push_back(d.run_points[k]);
+
+  if (o.dry_run) {
+    std::map<std::string, std::string> statuses;
+    std::string note = "new database";
+    if (fs::exists(db)) {
+      try {
+        Store r(db, Store::Mode::read);
+        statuses = r.run_statuses();
+        const auto old = r.study();
+        note = old && old->design_hash != d.hash ? "the stored design DIFFERS (sweep would refuse without --force)"
+                                                 : "stored design unchanged";
+      } catch (const std::exception& e) {
+        note = std::string("unreadable: ") + e.what();
+      }
+    }
+    std::set<std::string> in_shard;
+    for (std::size_t p : mine) in_shard.insert(d.points[p].run_id);
+    std::size_t would = 0;
+    std::set<std::string> counted;
+    std::cout << fmt::format("# study {} ({}): {} points, {} distinct runs; database {} ({})\n", st.name,
+                             st.file, d.points.size(), d.run_points.size(), db, note);
+    std::cout << "# point run_id status parameters\n";
+    for (const auto& p : d.points) {
+      std::string s = statuses.count(p.run_id) ? statuses[p.run_id] : "new";
+      const bool todo = in_shard.count(p.run_id) &&
+                        (o.force || !(is_finished(s) || (is_failed(s) && !o.rerun_failed)));
+      if (!in_shard.count(p.run_id)) s += " (other shard)";
+      else if (todo && counted.insert(p.run_id).second) ++would;
+      std::cout << fmt::format("{} {} {} {}\n", p.index, p.run_id, s, values_text(p.values));
+    }
+    std::cout << fmt::format("# would run {} of {} distinct runs{}\n", would, d.run_points.size(),
+                             shard ? fmt::format(" (shard {}/{})", shard->index, shard->count) : "");
+    return 0;
+  }
+
+  Progress progress(0, o.quiet);
+  check_design(db, st, d, o.force, &progress);
+  Store store(db, Store::Mode::write);
+  store.write_design(st, d);
+  auto statuses = store.run_statuses();
+  std::deque<Task> todo;
+  std::size_t skipped = 0;
+  for (std::size_t p : mine) {
+    const std::string& s = statuses[d.points[p].run_id];
+    const bool redo = o.force || (!is_finished(s) && !(is_failed(s) && !o.rerun_failed));
+    if (redo) todo.push_back(Task{p, d.points[p].run_id, 1});
+    else ++skipped;
+  }
+  std::unique_ptr<Executor> pool;
+  Executor* ex = farm.get();
+  if (!ex) {
+    pool = make_thread_pool(st, d, results_dir, std::max(1, std::min<int>(o.jobs, int(std::max<std::size_t>(1, todo.size())))));
+    ex = pool.get();
+  }
+  const nlohmann::json info = {{"command", "sweep"},
+                               {"study", st.file},
+                               {"executor", ex->describe()},
+                               {"jobs", ex->capacity()},
+                               {"host", host_name()},
+                               {"shard", shard ? fmt::format("{}/{}", shard->index, shard->count) : ""},
+                               {"force", o.force},
+                               {"rerun_failed", o.rerun_failed},
+                               {"provenance", provenance()}};
+  const int session = store.begin_session(info);
+  store.rebuild_view();
+  progress = Progress(todo.size(), o.quiet);
+  if (!o.quiet)
+    progress.note(fmt::format("hca sweep: study {}: {} points, {} distinct runs{}; {} to run, {} already done; "
+                              "{}; database {}",
+                              st.name, d.points.size(), d.run_points.size(),
+                              shard ? fmt::format(" (shard {}/{}: {})", shard->index, shard->count, mine.size()) : "",
+                              todo.size(), skipped, ex->describe(), db));
+  std::size_t in_flight = 0, outcome_names = 0;
+  bool aborting = false;
+  std::string abort_reason;
+  while (in_flight > 0 || (!todo.empty() && !aborting)) {
+    while (!aborting && !todo.empty() && in_flight < ex->capacity()) {
+      const Task t = todo.front();
+      todo.pop_front();
+      store.mark_running({t.run_id}, session);
+      ex->submit(t);
+      ++in_flight;
+    }
+    TaskResult r = ex->wait();
+    --in_flight;
+    if (!is_finished(r.status) && st.policy == "retry" && r.task.attempt <= st.retries && !aborting) {
+      progress.note(fmt::format("hca sweep: point {} run {} {} ({}); retry {} of {}", r.task.point,
+                                r.task.run_id, r.status, r.message, r.task.attempt, st.retries));
+      Task again = r.task;
+      again.attempt += 1;
+      todo.push_front(again);
+      continue;
+    }
+    store.record(r, session, st.series);
+    progress.finished(r, r.task.point);
+    if (!is_finished(r.status) && st.policy == "abort" && !aborting) {
+      aborting = true;
+      abort_reason = fmt::format("point {} run {} {}: {}", r.task.point, r.task.run_id, r.status, r.message);
+    }
+    if (is_finished(r.status)) {
+      // New outcome names appear as columns of the view as soon as they are stored.
+      const std::size_t n = r.outcomes.size();
+      if (n != outcome_names) {
+        store.rebuild_view();
+        outcome_names = n;
+      }
+    }
+  }
+  progress.done();
+  store.rebuild_view();
+  store.end_session(session);
+  std::size_t finished = 0, failed = 0, other = 0;
+  std::set<std::string> mine_ids;
+  for (std::size_t p : mine) mine_ids.insert(d.points[p].run_id);
+  for (const auto& [id, s] : store.run_statuses()) {
+    if (!mine_ids.count(id)) continue;
+    if (is_finished(s)) ++finished;
+    else if (is_failed(s)) ++failed;
+    else ++other;
+  }
+  std::cerr << fmt::format("hca sweep: {}: {} finished, {} failed, {} not run; results in {} (view `results`)\n",
+                           st.name, finished, failed, other, db);
+  if (aborting) {
+    std::cerr << "hca sweep: policy abort: stopped after " << abort_reason << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+int show_status(const std::string& study_file, const std::string& db_opt) {
+  const Study st = read_study(study_file);
+  const Design d = expand(st);
+  const std::optional<Shard> shard = shard_from_env();
+  const std::string db = db_opt.empty() ? default_db(st.name, shard) : db_opt;
+  std::cout << fmt::format("study {} ({}): {} points, {} distinct runs\n", st.name, study_file,
+                           d.points.size(), d.run_points.size());
+  if (!fs::exists(db)) {
+    std::cout << fmt::format("database {}: not started\n", db);
+    return 0;
+  }
+  Store s(db, Store::Mode::read);
+  const auto old = s.study();
+  const auto statuses = s.run_statuses();
+  std::map<std::string, std::size_t> count;
+  for (std::size_t p : d.run_points) {
+    auto it = statuses.find(d.points[p].run_id);
+    ++count[it == statuses.end() ? "not in database" : it->second];
+  }
+  std::cout << fmt::format("database {}: design {}\n", db,
+                           !old ? "not fixed yet"
+                           : old->design_hash == d.hash ? "unchanged"
+                                                        : "CHANGED since the sweep started (hca sweep refuses without --force)");
+  for (const auto& [k, n] : count) std::cout << fmt::format("  {:<16} {}\n", k, n);
+  Stmt f(s.db(), "SELECT r.run_id, r.status, r.message FROM runs r WHERE r.status IN ('timeout','unstable','error')");
+  int shown = 0;
+  while (f.step() && shown++ < 10) std::cout << fmt::format("  failed {} {}: {}\n", f.text(0), f.text(1), f.text(2));
+  return 0;
+}
+
+int export_results(const std::string& arg, const std::string& out) {
+  std::string db = arg;
+  if (fs::path(arg).extension() == ".toml") db = default_db(read_study(arg).name, std::nullopt);
+  Store s(db, Store::Mode::read);
+  if (out.empty() || out == "-") {
+    export_csv(s, std::cout);
+    return 0;
+  }
+  const fs::path p(out);
+  if (!p.parent_path().empty()) fs::create_directories(p.parent_path());
+  std::ofstream f(out);
+  if (!f) throw std::runtime_error("cannot write " + out);
+  export_csv(s, f);
+  std::cerr << "hca export: wrote " << out << "\n";
+  return 0;
+}
+
+}  // namespace hca::sweep

@@ -1,0 +1,34 @@
+#pragma once
+// The sweep driver and the read-side commands: `hca sweep`, `hca status`, `hca export`.
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace hca::sweep {
+
+struct Shard {
+  int index = 0, count = 1;  // this shard runs the distinct runs k with k % count == index
+};
+
+// "i/n" with 0 <= i < n; throws InputError.
+Shard parse_shard(const std::string& text, const std::string& origin);
+// From SLURM_ARRAY_TASK_ID (minus SLURM_ARRAY_TASK_MIN) and SLURM_ARRAY_TASK_COUNT, if set.
+std::optional<Shard> shard_from_env();
+
+struct SweepOptions {
+  std::string study_file;
+  int jobs = 1;
+  bool dry_run = false;
+  std::optional<Shard> shard;
+  bool force = false, rerun_failed = false, quiet = false;
+  std::string db;  // "" = results/<study>/study.sqlite (shard: shard-<i>-of-<n>.sqlite)
+};
+
+// Returns the exit status (0; 1 when policy abort stopped the sweep). Bad input throws InputError.
+int run_sweep(const SweepOptions& o);
+int show_status(const std::string& study_file, const std::string& db);
+int export_results(const std::string& study_or_db, const std::string& out);
+
+std::string default_db(const std::string& study_name, const std::optional<Shard>& shard);
+
+}  // namespace hca::sweep
