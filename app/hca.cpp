@@ -5,11 +5,23 @@
 
 #include "app/commands.hpp"
 #include "engine/params.hpp"
+#ifdef HCA_HAVE_SWEEP
+#include "sweep/sweep_cli.hpp"
+#endif
+#ifdef HCA_HAVE_FIT
+#include "fit/fit_cli.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"hca: strength of fluid-saturated brittle materials by hybrid cellular automata"};
   app.require_subcommand(1);
   hca::cli::add_run_command(app);
+#ifdef HCA_HAVE_SWEEP
+  hca::sweep::add_cli(app);
+#endif
+#ifdef HCA_HAVE_FIT
+  hca::fit::add_cli(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

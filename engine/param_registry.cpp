@@ -94,7 +94,20 @@ std::vector<ParamSpec> build() {
   v.push_back(positive("fluid.density", "kg/m^3", "rho_fl^0 at P0"));
   v.push_back(nonneg("fluid.initial_pressure", "Pa", "P0"));
   v.push_back(text("fluid.pore_volume_rule", {"stress", "biot"}, "pore-volume update rule"));
+  v.push_back(nonneg("fluid.boundary_pressure", "Pa", "reservoir pressure of drained faces (default P0)"));
+  for (const char* face : {"left", "right", "bottom", "top"})
+    v.push_back(text(std::string("fluid.boundary_") + face, {"drained", "impermeable"},
+                     "fluid boundary of the face (uniaxial: lateral drained, platens impermeable)"));
+  v.push_back(text("fluid.filtration", {"auto", "explicit", "implicit"},
+                   "filtration time stepping: explicit sub-steps, backward Euler, or the cheaper"));
+  v.push_back(real("fluid.substep_safety", "-", 0.0, 1.0, true,
+                   "explicit filtration sub-step as a fraction of its stability bound"));
+  v.push_back(text("fluid.skeleton", {"deformable", "rigid"},
+                   "rigid: mechanics off, pore volumes fixed (pressure diffusion only)"));
 
+  v.push_back(text("loading.mode", {"velocity", "stress"},
+                   "velocity-controlled platen, or a traction on the top row (ramp, then hold)"));
+  v.push_back(positive("loading.target_stress", "Pa", "stress mode: traction to reach and hold"));
   v.push_back(positive("loading.strain_rate", "1/s", "epsilon_dot = V/H"));
   v.push_back(text("loading.direction", {"compression", "tension"}, "sense of the platen motion"));
   v.push_back(text("loading.platen", {"frictionless", "bonded"},
@@ -111,9 +124,13 @@ std::vector<ParamSpec> build() {
                    "stop when the stress falls below this fraction of its peak"));
   v.push_back(positive("run.max_strain", "-", "stop at this axial strain"));
   v.push_back(integer("run.max_steps", 1, 9.0e15, "stop after this many steps"));
+  v.push_back(positive("run.max_time", "s", "stop at this simulated time"));
 
   v.push_back(integer("output.series_every", 0, 9.0e15,
                       "write a series row every N steps (0: about 2000 rows)", false));
+  v.push_back(nonneg("output.profile_every_strain", "-",
+                     "write probe profiles every this much axial strain (0: at the peak only)"));
+  v.back().identity = false;
   v.push_back(positive("output.max_wall_s", "s", "give up after this wall time (status timeout)"));
   v.back().identity = false;
   return v;

@@ -38,6 +38,64 @@ void write_series_csv(const std::filesystem::path& path, const Series& s) {
   }
 }
 
+struct Profile {
+  std::string label;
+  double strain = 0, stress = 0;
+  std::vector<double> x, pressure, mean;
+};
+
+// Pore pressure and mean stress along the mid-height row.
+void take_profile(const Simulation& sim, Profile& p) {
+  const auto& e = sim.elements();
+  const auto& row = sim.mid_row();
+  p.x.resize(row.size());
+  p.pressure.resize(row.size());
+  p.mean.resize(row.size());
+  const bool szz = !e.szz.empty(), fluid = !e.pore_pressure.empty();
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    const auto i = row[k];
+    p.x[k] = e.x[i];
+    p.pressure[k] = fluid ? e.pore_pressure[i] : 0.0;
+    p.mean[k] = (e.sxx[i] + e.syy[i] + (szz ? e.szz[i] : 0.0)) / 3;
+  }
+}
+
+void write_profiles_csv(const std::filesystem::path& path, const std::vector<Profile>& ps) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+  f << "label,axial_strain,axial_stress_Pa,x_m,pore_pressure_Pa,sigma_mean_Pa\n";
+  for (const auto& p : ps)
+    for (std::size_t k = 0; k < p.x.size(); ++k)
+      f << p.label << "," << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", p.strain,
+                                         p.stress, p.x[k], p.pressure[k], p.mean[k]);
+}
+
+// Outcomes derived from the parameters alone (parameters.md "Derived quantities").
+nlohmann::json derived_outcomes(const Scene& s) {
+  nlohmann::json o = nlohmann::json::object();
+  if (!s.fluid) return o;
+  const Material& m = s.solid;
+  const FluidParams& f = *s.fluid;
+  const double k = m.permeability_m2, W = s.width_m, phi = m.porosity;
+  const double A = k > 0 ? s.loading.strain_rate_1_s * f.viscosity_Pa_s * phi * W * W / (4 * k)
+                         : INFINITY;
+  o["a_fluid_Pa"] = std::isfinite(A) ? nlohmann::json(A) : nlohmann::json(nullptr);
+  // eq. 12, both readings of model.md sec. 8, with the seed's K = 3 K_b
+  const double Kseed = 3 * m.bulk_modulus_Pa, E = m.young_modulus_Pa, a = m.biot_a,
+               b = m.pore_pressure_factor, sc = m.compressive_strength_Pa;
+  const double c_main = E * a * std::pow(phi, 2.0 / 3) / Kseed * b / std::sqrt(sc);
+  const double c_alt = E * E * a / (phi * Kseed * Kseed * Kseed) * b * std::sqrt(sc);
+  o["c_solid_main_inv_sqrt_Pa"] = c_main;
+  o["c_solid_alt_inv_sqrt_Pa"] = c_alt;
+  o["a_fluid_c_solid_main"] = std::isfinite(A) ? nlohmann::json(A * c_main) : nlohmann::json(nullptr);
+  o["a_fluid_c_solid_alt"] = std::isfinite(A) ? nlohmann::json(A * c_alt) : nlohmann::json(nullptr);
+  // eq. 11 in true moduli (verification.md sec. 4)
+  const double lam = m.strength_ratio, Ks = m.grain_bulk_modulus_Pa, K = m.bulk_modulus_Pa;
+  o["sigma_min_eq11_Pa"] =
+      sc / (1 + 0.5 * (lam - 1) * (b * f.bulk_modulus_Pa / phi) * (1 / K - 1 / Ks));
+  return o;
+}
+
 }  // namespace
 
 RunResult run_scene(const Scene& scene, const RunOptions& opt) {
@@ -70,6 +128,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   std::string status, message;
   std::size_t next_snapshot = 0;
   const auto t0 = clock::now();
+  const bool fluid = scene.fluid.has_value();
+  const double mass0 = fluid ? sim.total_fluid_mass() : 0.0;
+  double peak_centre_pressure = fluid ? sim.elements().pore_pressure[sim.centre_element()] : NAN;
+  double centre_pressure_at_peak = peak_centre_pressure;
+  std::vector<Profile> profiles;
+  Profile at_peak;
+  at_peak.label = "peak";
+  const double profile_every = scene.limits.profile_every_strain;
+  double next_profile = profile_every;
 
   auto record = [&](double strain, double stress) {
     const auto& en = sim.energy();
@@ -85,6 +152,22 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     if (stress > peak) {
       peak = stress;
       strain_at_peak = strain;
+      at_peak.strain = strain;
+      at_peak.stress = stress;
+      take_profile(sim, at_peak);
+      if (fluid) centre_pressure_at_peak = sim.elements().pore_pressure[sim.centre_element()];
+    }
+    if (fluid)
+      peak_centre_pressure =
+          std::max(peak_centre_pressure, sim.elements().pore_pressure[sim.centre_element()]);
+    if (profile_every > 0 && strain >= next_profile) {
+      Profile p;
+      p.label = fmt::format("strain_{:.6g}", next_profile);
+      p.strain = strain;
+      p.stress = stress;
+      take_profile(sim, p);
+      profiles.push_back(std::move(p));
+      next_profile += profile_every;
     }
     if (std::isnan(first_failure) && sim.broken_pairs() > 0) {
       first_failure = stress;
@@ -110,6 +193,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     if (strain >= scene.limits.max_strain) {
       status = "max_strain";
       message = fmt::format("reached run.max_strain = {}", scene.limits.max_strain);
+      break;
+    }
+    if (scene.limits.max_time_s > 0 && sim.time() >= scene.limits.max_time_s) {
+      status = "ok";
+      message = fmt::format("reached run.max_time = {} s", scene.limits.max_time_s);
       break;
     }
     if (n >= scene.limits.max_steps) {
@@ -149,6 +237,23 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       {"element_steps_per_s", double(sim.elements().size()) * double(sim.steps()) / wall},
       {"energy_balance_error", num(balance / scale)},
   };
+  const nlohmann::json derived_o = derived_outcomes(scene);
+  for (const auto& [k, v] : derived_o.items()) res.outcomes[k] = v;
+  if (fluid) {
+    const auto& fl = sim.fluid_ledger();
+    const double mass = sim.total_fluid_mass();
+    res.outcomes["peak_pore_pressure_centre_Pa"] = num(peak_centre_pressure);
+    res.outcomes["pore_pressure_centre_at_peak_Pa"] = num(centre_pressure_at_peak);
+    res.outcomes["fluid_mass_change_kg"] = mass - mass0;
+    res.outcomes["fluid_reservoir_inflow_kg"] = fl.reservoir_inflow_kg;
+    res.outcomes["fluid_mass_balance_error"] =
+        num((mass - mass0 - fl.reservoir_inflow_kg) / std::max(mass0, 1e-300));
+    res.outcomes["desaturated_elements"] = fl.floored_elements;
+    res.outcomes["desaturation_element_steps"] = fl.ever_floored;
+    res.outcomes["first_desaturation_time_s"] =
+        fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_time_s) : nlohmann::json(nullptr);
+    res.outcomes["implicit_filtration_iterations"] = fl.implicit_iterations;
+  }
   res.summary = {{"run_id", run_id(scene)},
                  {"scene", scene.resolved},
                  {"derived", derived},
@@ -158,6 +263,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     std::filesystem::create_directories(opt.out_dir);
     write_series_csv(opt.out_dir / "series.csv", res.series);
     std::ofstream(opt.out_dir / "summary.json") << res.summary.dump(2) << "\n";
+    if (!at_peak.x.empty()) profiles.push_back(at_peak);
+    write_profiles_csv(opt.out_dir / "profiles.csv", profiles);
   }
   return res;
 }

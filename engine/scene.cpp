@@ -130,13 +130,61 @@ Scene resolve_scene(const ParamSet& given) {
     f.bulk_modulus_Pa = g.real("fluid.bulk_modulus", 2.2e9);
     f.density_kg_m3 = g.real("fluid.density", 1000);
     f.initial_pressure_Pa = g.real("fluid.initial_pressure", 0.1e6);
-    f.pore_volume_rule = g.text("fluid.pore_volume_rule", "stress");
+    f.boundary_pressure_Pa = g.real("fluid.boundary_pressure", f.initial_pressure_Pa);
+    f.biot_rule = g.text("fluid.pore_volume_rule", "stress") == "biot";
+    f.rigid_skeleton = g.text("fluid.skeleton", "deformable") == "rigid";
+    auto face = [&](const std::string& key, const std::string& fallback) {
+      const std::string v = g.text(key, fallback);
+      return v == "drained" ? FluidFace::drained : FluidFace::impermeable;
+    };
+    if (s.periodic_x) {
+      for (const char* k : {"fluid.boundary_left", "fluid.boundary_right"})
+        if (const Param* p = given.find(k))
+          throw InputError(p->where, k, to_string(p->value),
+                           "the sample is periodic in x: its lateral faces are periodic for the fluid",
+                           "remove the key, or sample.periodic_x = false");
+      f.left = f.right = FluidFace::periodic;
+      s.resolved["fluid.boundary_left"] = s.resolved["fluid.boundary_right"] = "periodic";
+    } else {
+      f.left = face("fluid.boundary_left", "drained");
+      f.right = face("fluid.boundary_right", "drained");
+    }
+    f.bottom = face("fluid.boundary_bottom", "impermeable");
+    f.top = face("fluid.boundary_top", "impermeable");
+    f.filtration = g.text("fluid.filtration", "auto");
+    f.substep_safety = g.real("fluid.substep_safety", 0.5);
+    const Material& m = s.solid;
+    const double beta_eff = s.plane == Plane::strain ? 1.0 : m.beta_plane_stress;
+    f.feedback_gain =
+        f.bulk_modulus_Pa * m.biot_a * m.biot_a * beta_eff / (m.porosity * m.bulk_modulus_Pa);
+    if (!f.biot_rule && !f.rigid_skeleton) {
+      // model.md 6.1: the stress rule's feedback amplifies flow-induced pressure by 1/(1 - g')
+      // with g' = K_fl a^2/(phi0 K) under kinematic constraint; refuse set-ups near instability.
+      const double g_constrained =
+          f.bulk_modulus_Pa * m.biot_a * m.biot_a / (m.porosity * m.bulk_modulus_Pa);
+      if (g_constrained >= 0.9) {
+        throw InputError(g.where("solid.porosity"), "solid.porosity, fluid.bulk_modulus",
+                         fmt::format("{}, {}", m.porosity, f.bulk_modulus_Pa),
+                         fmt::format("the \"stress\" pore-volume rule's feedback gain K_fl a^2/(phi0 K) "
+                                     "= {:.3g} >= 0.9 makes the pore pressure unstable",
+                                     g_constrained),
+                         "a gain below 0.9 (larger phi0 or K, smaller K_fl or a), or "
+                         "fluid.pore_volume_rule = \"biot\" (constant Biot modulus, always stable)");
+      }
+    }
     s.fluid = f;
-    throw InputError(SourceLoc{given.file, 0, 0}, "[fluid]", "",
-                     "the pore-fluid stage is not available in this version of the engine",
-                     "a dry scene (no [fluid] table)");
   }
 
+  s.loading.stress_controlled = g.text("loading.mode", "velocity") == "stress";
+  if (s.loading.stress_controlled) {
+    if (!given.has("loading.target_stress"))
+      throw InputError(g.where("loading.mode"), "loading.target_stress", "",
+                       "loading.mode = \"stress\" needs the stress to hold", "a number > 0 Pa");
+    s.loading.target_stress_Pa = g.real("loading.target_stress", 0);
+    if (!given.has("run.max_time"))
+      throw InputError(g.where("loading.mode"), "run.max_time", "",
+                       "a stress-controlled run needs its duration", "a number > 0 s");
+  }
   s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
   s.loading.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
   // Platen rows follow the platen in y in both senses (they pull in tension); "bonded" also holds
@@ -155,6 +203,8 @@ Scene resolve_scene(const ParamSet& given) {
   s.limits.stop_drop_fraction = g.real("run.stop_drop_fraction", 0.7);
   s.limits.max_strain = g.real("run.max_strain", 0.02);
   s.limits.max_steps = g.integer("run.max_steps", 50'000'000);
+  s.limits.max_time_s = g.real("run.max_time", 0);
+  s.limits.profile_every_strain = g.real("output.profile_every_strain", 0);
   s.limits.series_every = g.integer("output.series_every", 0);
   s.limits.max_wall_s = g.real("output.max_wall_s", 0);
   if (!given.has("output.max_wall_s")) s.resolved.erase("output.max_wall_s");

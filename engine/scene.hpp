@@ -21,15 +21,27 @@ inline constexpr const char* kModelVersion = "hca-model-1";
 enum class Plane { stress, strain };
 enum class Damping { pair_viscous, local, none };
 
+enum class FluidFace { drained, impermeable, periodic };
+enum class Filtration { explicit_substeps, implicit };
+
 struct FluidParams {
   double viscosity_Pa_s = 1e-3;
   double bulk_modulus_Pa = 2.2e9;
   double density_kg_m3 = 1000;
-  double initial_pressure_Pa = 0.1e6;
-  std::string pore_volume_rule = "stress";
+  double initial_pressure_Pa = 0.1e6;   // P0 in the sample at t = 0
+  double boundary_pressure_Pa = 0.1e6;  // reservoir pressure of drained faces
+  bool biot_rule = false;               // fluid.pore_volume_rule = "biot" (default "stress")
+  bool rigid_skeleton = false;          // mechanics off, pore volumes fixed
+  FluidFace left = FluidFace::drained, right = FluidFace::drained;
+  FluidFace bottom = FluidFace::impermeable, top = FluidFace::impermeable;
+  std::string filtration = "auto";      // auto | explicit | implicit (resolved at set-up)
+  double substep_safety = 0.5;          // explicit sub-step = safety x stability bound
+  double feedback_gain = 0;             // g = K_fl a^2 beta_eff/(phi K) (rule "stress")
 };
 
 struct Loading {
+  bool stress_controlled = false;  // loading.mode = "stress": traction on the top row
+  double target_stress_Pa = 0;     // magnitude, in the loading sense
   double strain_rate_1_s = 1.0;
   int sign = -1;              // -1 compression (top platen moves down), +1 tension
   bool bonded_platens = false;
@@ -46,6 +58,8 @@ struct RunLimits {
   double stop_drop_fraction = 0.7;
   double max_strain = 0.02;
   std::int64_t max_steps = 50'000'000;
+  double max_time_s = 0;          // 0: none
+  double profile_every_strain = 0;  // probe profiles every this much strain (0: at the peak only)
   double max_wall_s = 0;        // 0: none
   std::int64_t series_every = 0;  // 0: about 2000 rows
 };

@@ -5,22 +5,33 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <algorithm>
 
 #include "engine/laws/pair_elastic.hpp"
 
 namespace hca {
 
 std::vector<std::string> StageList::names() const {
-  std::vector<std::string> s{"kick_drift"};
-  if (platens) s.push_back("platen_rows");
-  if (local_damping) s.push_back("local_damping");
-  s.push_back("pair_increments");
-  s.push_back(plane_strain ? "element_strain(plane_strain)" : "element_strain(plane_stress)");
-  s.push_back("pair_stress");
-  s.push_back("love_stress");
-  if (plasticity) s.push_back("plasticity");
-  if (fracture) s.push_back("fracture");
-  s.push_back(pair_damping ? "pair_forces+pair_damping" : "pair_forces");
+  std::vector<std::string> s;
+  if (mechanics) {
+    s.push_back("kick_drift");
+    if (platens) s.push_back("platen_rows");
+    if (local_damping) s.push_back("local_damping");
+    s.push_back("pair_increments");
+    std::string es = plane_strain ? "element_strain(plane_strain" : "element_strain(plane_stress";
+    s.push_back(es + (fluid ? "+pore_pressure)" : ")"));
+    s.push_back("pair_stress");
+    s.push_back("love_stress");
+    if (plasticity) s.push_back("plasticity");
+    if (fracture) s.push_back(fluid ? "fracture(effective)" : "fracture");
+    s.push_back(pair_damping ? "pair_forces+pair_damping" : "pair_forces");
+  }
+  if (filtration)
+    s.push_back(implicit_filtration
+                    ? "filtration(implicit)"
+                    : "filtration(explicit x" + std::to_string(filtration_substeps) + ")");
+  else if (fluid)
+    s.push_back("no_filtration(undrained)");
   return s;
 }
 
@@ -42,6 +53,8 @@ void Simulation::setup(Lattice lattice) {
   const double d_eq2 = 2 * std::sqrt(3.0) / std::numbers::pi * d * d;  // equivalent disk
 
   stages_.plane_strain = scene_.plane == Plane::strain;
+  stages_.fluid = scene_.fluid.has_value();
+  stages_.mechanics = !(stages_.fluid && scene_.fluid->rigid_skeleton);
   stages_.pair_damping = scene_.numerics.damping == Damping::pair_viscous;
   stages_.local_damping = scene_.numerics.damping == Damping::local;
 
@@ -89,6 +102,7 @@ void Simulation::setup(Lattice lattice) {
   p_.friction.resize(P);
   p_.damping.assign(P, 0.0);
   p_.linked.assign(P, 1);
+  p_.contact.assign(P, 1);
   p_.breakable.resize(P);
   for (std::size_t k = 0; k < P; ++k) {
     const auto& lp = lattice_.pairs[k];
@@ -97,8 +111,7 @@ void Simulation::setup(Lattice lattice) {
     p_.shift_x[k] = lp.shift_x;
     const Material& mi = materials_[e_.material[lp.i]];
     const Material& mj = materials_[e_.material[lp.j]];
-    const auto law = law::PairElastic::between(mi.shear_modulus_Pa, mi.many_body_c,
-                                               mj.shear_modulus_Pa, mj.many_body_c);
+    const auto law = law::PairElastic::between(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
     p_.stiffness[k] = law.k_Pa;
     p_.mb_i[k] = law.w_i;
     p_.mb_j[k] = law.w_j;
@@ -136,15 +149,33 @@ void Simulation::setup(Lattice lattice) {
   for (const auto& m : materials_) c_p_ = std::max(c_p_, p_wave_speed(m, scene_.plane));
   dt_ = scene_.numerics.dt_safety * d / c_p_;
 
-  // loading: smooth (sinusoidal) ramp to the final platen velocity, bottom fixed
-  stages_.platens = true;
-  const double V = platen_velocity_final() * scene_.loading.sign;
+  // loading: smooth (sinusoidal) ramp to the final platen velocity (or traction), bottom fixed
+  stages_.platens = stages_.mechanics;
   const double ramp = scene_.loading.ramp_time_s;
-  top_velocity = [V, ramp](double t) {
-    if (t >= ramp || ramp <= 0) return V;
-    return V * 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
+  auto smooth = [ramp](double t) {
+    if (t >= ramp || ramp <= 0) return 1.0;
+    return 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
   };
+  if (scene_.loading.stress_controlled) {
+    const double q = scene_.loading.target_stress_Pa * scene_.loading.sign;  // tension positive
+    top_traction = [q, smooth](double t) { return q * smooth(t); };
+  } else {
+    const double V = platen_velocity_final() * scene_.loading.sign;
+    top_velocity = [V, smooth](double t) { return V * smooth(t); };
+  }
   bottom_velocity = [](double) { return 0.0; };
+  centre_ = 0;
+  {
+    const double cx = 0.5 * lattice_.per_row * d, cy = 0.5 * (lattice_.rows - 1) * lattice_.row_spacing();
+    double best = 1e300;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double r2 = (lattice_.x[i] - cx) * (lattice_.x[i] - cx) + (lattice_.y[i] - cy) * (lattice_.y[i] - cy);
+      if (r2 < best) { best = r2; centre_ = std::uint32_t(i); }
+    }
+  }
+  std::sort(mid_row_.begin(), mid_row_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return lattice_.x[a] < lattice_.x[b]; });
+  if (stages_.fluid) setup_fluid();
   pair_forces();  // geometry of the initial state (forces are zero)
 }
 
@@ -153,22 +184,35 @@ double Simulation::platen_velocity_final() const {
 }
 
 void Simulation::step() {
-  kick_drift();
-  pair_increments();
-  if (stages_.plane_strain) element_strain_impl<true>();
-  else element_strain_impl<false>();
-  pair_stress();
-  love_stress();
-  if (stages_.plasticity) plasticity();
-  if (stages_.fracture) fracture();
-  pair_forces();
+  if (stages_.mechanics) {
+    kick_drift();
+    pair_increments();
+    element_strain();
+    pair_stress();
+    love_stress();
+    if (stages_.plasticity) plasticity();
+    if (stages_.fracture) fracture();
+    pair_forces();
+  }
+  if (stages_.filtration) filtration();
   time_ += dt_;
   ++steps_;
 }
 
 void Simulation::element_strain() {
-  if (stages_.plane_strain) element_strain_impl<true>();
-  else element_strain_impl<false>();
+  if (stages_.plane_strain) {
+    if (stages_.fluid) element_strain_impl<true, true>();
+    else element_strain_impl<true, false>();
+  } else {
+    if (stages_.fluid) element_strain_impl<false, true>();
+    else element_strain_impl<false, false>();
+  }
+}
+
+double Simulation::total_fluid_mass() const {
+  double m = 0;
+  for (double v : e_.fluid_mass) m += v;
+  return m;
 }
 
 double Simulation::sigma_yy_platens() const {
@@ -202,6 +246,8 @@ bool Simulation::state_finite() const {
   for (std::size_t i = 0; i < e_.size(); ++i)
     if (!std::isfinite(e_.x[i] + e_.y[i] + e_.vx[i] + e_.vy[i] + e_.omega[i] + e_.syy[i]))
       return false;
+  for (double p : e_.pore_pressure)
+    if (!std::isfinite(p)) return false;
   return std::isfinite(top_reaction_ + bottom_reaction_);
 }
 
@@ -223,6 +269,19 @@ nlohmann::json Simulation::derived() const {
   j["poisson_ratio"] = materials_[0].poisson_ratio;
   j["biot_a"] = materials_[0].biot_a;
   j["pair_damping_N_s_m"] = p_.damping.empty() ? 0.0 : p_.damping[0];
+  if (stages_.fluid) {
+    j["fluid_feedback_gain"] = scene_.fluid->feedback_gain;
+    j["filtration"] = !stages_.filtration ? "none (undrained)"
+                      : stages_.implicit_filtration ? "implicit" : "explicit";
+    j["filtration_substeps"] = stages_.filtration_substeps;
+    j["filtration_dt_bound_s"] = fluid_dt_bound_;
+    const auto& f = *scene_.fluid;
+    const double k = materials_[0].permeability_m2;
+    j["filtration_time_s"] =
+        k > 0 ? nlohmann::json(materials_[0].porosity * f.viscosity_Pa_s * scene_.width_m *
+                               scene_.width_m / (4 * f.bulk_modulus_Pa * k))
+              : nlohmann::json(nullptr);
+  }
   return j;
 }
 

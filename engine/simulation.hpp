@@ -10,10 +10,12 @@
 //   * all stresses are tension positive (Pa), per unit thickness in 2D.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "engine/laws/pore_fluid.hpp"
 #include "engine/lattice.hpp"
 #include "engine/material.hpp"
 #include "engine/scene.hpp"
@@ -29,10 +31,24 @@ struct StageList {
   bool pair_damping = false;  // numerics.damping = pair_viscous
   bool local_damping = false; // numerics.damping = local
   bool plane_strain = false;  // sigma_zz tracked
+  bool mechanics = true;      // false: rigid skeleton (fluid.skeleton = "rigid")
+  bool fluid = false;         // a [fluid] table: pore pressure coupled to the stresses
+  bool filtration = false;    // fluid and k > 0 (k = 0: undrained, no transfer stage)
+  bool implicit_filtration = false;
+  int filtration_substeps = 0;
   std::vector<std::string> names() const;
 };
 
 // Running sums of the energy balance (J per m of thickness).
+// Fluid bookkeeping of a run.
+struct FluidLedger {
+  double reservoir_inflow_kg = 0;  // mass that entered from drained faces (negative: drained out)
+  std::int64_t floored_elements = 0;  // elements whose pressure reached the P >= 0 floor (now)
+  std::int64_t ever_floored = 0;      // element-steps at the floor so far
+  double first_floor_time_s = -1;
+  std::int64_t implicit_iterations = 0;
+};
+
 struct EnergyLedger {
   double internal_work = 0;  // work of pair forces on relative displacements (stored energy)
   double external_work = 0;  // work of the platens
@@ -55,10 +71,13 @@ class Simulation {
   void plasticity();       // radial return per element, Newton-3 averaging per pair
   void fracture();         // Drucker-Prager per linked pair
   void pair_forces();      // geometry at the new positions; forces, torques, pair damping
+  void filtration();       // fluid mass transfer between neighbours and to drained faces
 
   // --- loading ---
   // Prescribed y-velocity of the top and bottom platen rows as functions of time (empty: free).
   std::function<double(double)> top_velocity, bottom_velocity;
+  // Stress mode: traction on the top row (tension positive, Pa) as a function of time.
+  std::function<double(double)> top_traction;
 
   // --- access ---
   Elements& elements() { return e_; }
@@ -82,12 +101,21 @@ class Simulation {
   const EnergyLedger& energy() const { return energy_; }
   std::int64_t broken_pairs() const { return broken_; }
   bool state_finite() const;
+  const FluidLedger& fluid_ledger() const { return fluid_; }
+  double total_fluid_mass() const;
+  std::uint32_t centre_element() const { return centre_; }
+  const std::vector<std::uint32_t>& mid_row() const { return mid_row_; }  // sorted by x
   nlohmann::json derived() const;        // dt, sizes, stages, wave speed, ...
 
  private:
   void setup(Lattice lattice);
-  template <bool PlaneStrain>
+  template <bool PlaneStrain, bool Fluid>
   void element_strain_impl();
+  void setup_fluid();
+  law::PoreFluidElement pore_fluid_law() const;
+  void filtration_explicit();
+  void filtration_implicit();
+  void hold_reservoirs();
 
   Scene scene_;
   Lattice lattice_;
@@ -103,6 +131,12 @@ class Simulation {
   double top_reaction_ = 0, bottom_reaction_ = 0;  // summed platen forces (N)
   std::int64_t steps_ = 0, broken_ = 0;
   EnergyLedger energy_;
+  FluidLedger fluid_;
+  std::vector<std::uint32_t> boundary_elements_, reservoir_elements_;
+  std::uint32_t centre_ = 0;
+  double fluid_dt_bound_ = 0;
+  struct ImplicitFiltration;  // Eigen's sparse solver state (engine/filtration.cpp)
+  std::shared_ptr<ImplicitFiltration> implicit_;
 };
 
 }  // namespace hca

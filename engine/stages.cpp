@@ -7,6 +7,7 @@
 #include "engine/laws/drucker_prager.hpp"
 #include "engine/laws/nikolaevskiy.hpp"
 #include "engine/laws/plane_closure.hpp"
+#include "engine/laws/pore_fluid.hpp"
 #include "engine/simulation.hpp"
 
 namespace hca {
@@ -17,7 +18,12 @@ void Simulation::kick_drift() {
   const double dt = dt_;
   const double t_half = time_ + 0.5 * dt;
   const bool presc_bottom = stages_.platens && bool(bottom_velocity);
-  const bool presc_top = stages_.platens && bool(top_velocity);
+  const bool presc_top = stages_.platens && bool(top_velocity) && !top_traction;
+  const bool traction_top = stages_.platens && bool(top_traction);
+  const double f_top = traction_top ? top_traction(time_) * lattice_.load_width() /
+                                          double(top_row_.size())
+                                    : 0.0;
+  double top_vy_sum = 0;
   const double v_bottom = presc_bottom ? bottom_velocity(t_half) : 0.0;
   const double v_top = presc_top ? top_velocity(t_half) : 0.0;
   const bool bonded = scene_.loading.bonded_platens;
@@ -33,7 +39,13 @@ void Simulation::kick_drift() {
       tq -= alpha * std::abs(tq) * (e_.omega[i] > 0 ? 1.0 : (e_.omega[i] < 0 ? -1.0 : 0.0));
     }
     const double m = e_.mass[i];
+    const double vy_old = e_.vy[i];
     const auto role = Role(e_.role[i]);
+    if (traction_top && role == Role::top_platen) {  // the load acts on the row's top faces
+      fy += f_top;
+      e_.platen_fy[i] = f_top;
+      top_sum += f_top;
+    }
     const bool presc = (role == Role::top_platen && presc_top) ||
                        (role == Role::bottom_platen && presc_bottom);
     if (!presc) {
@@ -54,6 +66,10 @@ void Simulation::kick_drift() {
       e_.vx[i] = vx_new;
       e_.vy[i] = vy_new;
     }
+    if (traction_top && role == Role::top_platen) {
+      top_vy_sum += e_.vy[i];
+      ext_power += f_top * 0.5 * (vy_old + e_.vy[i]);
+    }
     e_.omega[i] += tq / e_.inertia[i] * dt;
     e_.x[i] += e_.vx[i] * dt;
     e_.y[i] += e_.vy[i] * dt;
@@ -65,6 +81,10 @@ void Simulation::kick_drift() {
   if (presc_top) {
     top_reaction_ = top_sum;
     top_displacement_ += v_top * dt;
+  }
+  if (traction_top) {
+    top_reaction_ = top_sum;
+    top_displacement_ += top_vy_sum / double(top_row_.size()) * dt;
   }
   if (presc_bottom) {
     bottom_reaction_ = bottom_sum;
@@ -88,7 +108,7 @@ void Simulation::pair_increments() {
     const double dl = -dux * ny + duy * nx - (e_.omega[i] + e_.omega[j]) * 0.5 * r * dt;
     p_.dr_r[k] = dn / r;
     p_.dl_r[k] = dl / r;
-    if (!p_.linked[k] && !(p_.sigma[k] < 0)) continue;
+    if (!p_.contact[k]) continue;
     const double rx = r * nx, ry = r * ny;
     const double axx = dux * rx, axy = dux * ry, ayx = duy * rx, ayy = duy * ry;
     const double bxx = rx * rx, bxy = rx * ry, byy = ry * ry;
@@ -105,11 +125,18 @@ void Simulation::pair_increments() {
 }
 
 // Element strain increment by least squares, d eps = A B^-1 (exact for affine motion), and the
-// many-body predictor d sigma_mean from Hooke's law with the plane closure (model.md 11.1).
-template <bool PlaneStrain>
+// many-body drive D from Hooke's law with the plane closure (model.md 11.1). With pore fluid the
+// element's pressure change dP at fixed fluid mass is solved together with its mean stress and
+// pore volume (laws/pore_fluid.hpp); it also carries the mass that filtration moved since.
+template <bool PlaneStrain, bool Fluid>
 void Simulation::element_strain_impl() {
-  const law::PlaneStrainClosure strain_closure(materials_[0]);
-  const law::PlaneStressClosure stress_closure(materials_[0]);
+  const Material& mat = materials_[0];
+  const law::PlaneStrainClosure strain_closure(mat);
+  const law::PlaneStressClosure stress_closure(mat);
+  const double c = mat.many_body_c;
+  law::PoreFluidElement pf{};
+  std::int64_t floored = 0;
+  if constexpr (Fluid) pf = pore_fluid_law();
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {
     const double bxx = e_.b_xx[i], bxy = e_.b_xy[i], byy = e_.b_yy[i];
@@ -119,33 +146,68 @@ void Simulation::element_strain_impl() {
       // (A B^-1)_xx + (A B^-1)_yy with B^-1 = [byy -bxy; -bxy bxx] / det
       tr2 = (e_.a_xx[i] * byy - e_.a_xy[i] * bxy - e_.a_yx[i] * bxy + e_.a_yy[i] * bxx) / det;
     }
-    if constexpr (PlaneStrain) {
-      const double dm = strain_closure.d_mean(tr2);
-      e_.dsigma_mean[i] = dm;
-      e_.szz[i] += strain_closure.d_zz(dm);
-    } else {
-      e_.dsigma_mean[i] = stress_closure.d_mean(tr2);
+    double dm = PlaneStrain ? strain_closure.d_mean(tr2) : stress_closure.d_mean(tr2);
+    double drive = c * dm;
+    if constexpr (Fluid) {
+      const double V = e_.volume[i];
+      const double phi = e_.pore_volume[i] / V;
+      double dP = 0;
+      if (e_.reservoir[i]) {  // held at the reservoir pressure: its mass follows
+        e_.pore_volume[i] += pf.dv_pore(V, phi, tr2, 0.0);
+        const double m_held = pf.rho0 * e_.pore_volume[i] *
+                              (1 + (e_.pressure_applied[i] - pf.P0_Pa) / pf.K_fl_Pa);
+        fluid_.reservoir_inflow_kg += m_held - e_.fluid_mass[i];
+        e_.fluid_mass[i] = m_held;
+      } else {
+        const auto u = pf.solve(e_.fluid_mass[i], e_.pore_volume[i], V, phi, tr2,
+                                e_.pressure_applied[i]);
+        dP = u.dP;
+        e_.pore_volume[i] = u.v_pore;
+        e_.floored[i] = std::uint8_t(u.floored);
+        floored += std::int64_t(u.floored);
+      }
+      e_.dpressure[i] = dP;
+      e_.pressure_applied[i] += dP;
+      e_.pore_pressure[i] = e_.pressure_applied[i];
+      e_.storage[i] = pf.storage(e_.fluid_mass[i], e_.pore_volume[i], V, phi);
+      dm = pf.d_mean(tr2, dP);
+      drive = pf.drive(c, dm, dP);
     }
+    e_.dsigma_mean[i] = drive;
+    if constexpr (PlaneStrain) e_.szz[i] += drive;  // d sigma_zz = D (eps_zz = 0)
     e_.sxx[i] = e_.syy[i] = e_.sxy[i] = 0;
   }
+  if constexpr (Fluid) {
+    fluid_.floored_elements = floored;
+    fluid_.ever_floored += floored;
+    if (floored > 0 && fluid_.first_floor_time_s < 0) fluid_.first_floor_time_s = time_;
+  }
 }
-template void Simulation::element_strain_impl<true>();
-template void Simulation::element_strain_impl<false>();
+template void Simulation::element_strain_impl<true, true>();
+template void Simulation::element_strain_impl<true, false>();
+template void Simulation::element_strain_impl<false, true>();
+template void Simulation::element_strain_impl<false, false>();
 
 // Many-body pair law (laws/pair_elastic.hpp); unlinked pairs keep compression only, with Coulomb
 // friction; the pair's share of the Love average q S (sigma n n + tau n t) / V goes to both
 // elements (equal q, so the same share).
 void Simulation::pair_stress() {
   const std::size_t P = p_.size();
+  const bool fluid = stages_.fluid;
+  const double a = materials_[0].biot_a, P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
   double work = 0;
   for (std::size_t k = 0; k < P; ++k) {
     const auto i = p_.i[k], j = p_.j[k];
     const double s0 = p_.sigma[k], t0 = p_.tau[k];
     const double dr_r = p_.dr_r[k], dl_r = p_.dl_r[k];
     double s = s0 + p_.stiffness[k] * dr_r + p_.mb_i[k] * e_.dsigma_mean[i] +
-               p_.mb_j[k] * e_.dsigma_mean[j];
+               p_.mb_j[k] * e_.dsigma_mean[j];  // drives D_i, D_j of element_strain
     double t = t0 + p_.stiffness[k] * dl_r;
-    if (!p_.linked[k]) law::CoulombContact{p_.friction[k]}.limit(s, t);
+    if (!p_.linked[k]) {
+      const double aP = fluid ? a * (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0) : 0.0;
+      law::CoulombContact{p_.friction[k]}.limit(s, t, aP);
+      p_.contact[k] = (s + aP < 0) ? 1 : 0;
+    }
     p_.sigma[k] = s;
     p_.tau[k] = t;
     work += p_.area[k] * p_.r[k] * (0.5 * (s0 + s) * dr_r + 0.5 * (t0 + t) * dl_r);
@@ -183,13 +245,15 @@ void Simulation::plasticity() {
   const Material& m = materials_[0];
   const law::Nikolaevskiy rule{m.shear_modulus_Pa, m.bulk_modulus_Pa, m.internal_friction,
                                m.dilatancy, m.yield_stress_Pa};
-  const bool strain = stages_.plane_strain;
+  const bool strain = stages_.plane_strain, fluid = stages_.fluid;
+  const double b = m.pore_pressure_factor, P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
   for (const auto i : plastic_elements_) {
     const double szz = strain ? e_.szz[i] : 0.0;
     const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], szz, e_.sxy[i]);
     const double tau = inv.eq_Pa / std::sqrt(3.0);
-    const auto r = strain ? rule.plane_strain(inv.mean_Pa, tau, 0.0)
-                          : rule.plane_stress(inv.mean_Pa, tau, 0.0);
+    const double bP = fluid ? b * (e_.pore_pressure[i] - P0) : 0.0;
+    const auto r = strain ? rule.plane_strain(inv.mean_Pa, tau, bP)
+                          : rule.plane_stress(inv.mean_Pa, tau, bP);
     e_.ret_m[i] = r.M;
     e_.ret_mean_tr[i] = inv.mean_Pa;
     e_.ret_mean_fin[i] = r.mean_fin_Pa;
@@ -201,6 +265,7 @@ void Simulation::plasticity() {
     if (strain) e_.szz[i] = (e_.szz[i] - mt) * M + mf;
     e_.gamma_p[i] += r.d_gamma_p;
     e_.theta_p[i] += r.d_theta_p;
+    if (fluid) e_.pore_volume[i] += e_.volume[i] * r.d_theta_p;  // dilatancy opens pores
   }
   for (const auto k : plastic_pairs_) {
     const auto i = p_.i[k], j = p_.j[k];
@@ -219,7 +284,9 @@ void Simulation::plasticity() {
 // Drucker-Prager per linked pair on the stress interpolated to the contact point (equal q: the
 // mean of the two element tensors); a broken pair keeps only compression and friction.
 void Simulation::fracture() {
-  const bool strain = stages_.plane_strain;
+  const bool strain = stages_.plane_strain, fluid = stages_.fluid;
+  const double b = materials_[0].pore_pressure_factor;
+  const double P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
   const std::size_t P = p_.size();
   for (std::size_t k = 0; k < P; ++k) {
     if (!p_.linked[k] || !p_.breakable[k]) continue;
@@ -228,11 +295,18 @@ void Simulation::fracture() {
     const auto inv = law::StressInvariants::of(0.5 * (e_.sxx[i] + e_.sxx[j]),
                                                0.5 * (e_.syy[i] + e_.syy[j]), szz,
                                                0.5 * (e_.sxy[i] + e_.sxy[j]));
-    const double dp = law::DruckerPrager{p_.strength_ratio[k]}.equivalent(inv.mean_Pa, inv.eq_Pa);
+    const double bP =
+        fluid ? b * (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0) : 0.0;
+    const double dp =
+        law::DruckerPrager{p_.strength_ratio[k]}.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
     if (dp >= p_.strength[k]) {
       p_.linked[k] = 0;
       ++broken_;
-      law::CoulombContact{p_.friction[k]}.limit(p_.sigma[k], p_.tau[k]);
+      const double aP = fluid ? materials_[0].biot_a *
+                                    (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0)
+                              : 0.0;
+      law::CoulombContact{p_.friction[k]}.limit(p_.sigma[k], p_.tau[k], aP);
+      p_.contact[k] = (p_.sigma[k] + aP < 0) ? 1 : 0;
     }
   }
 }
@@ -253,7 +327,7 @@ void Simulation::pair_forces() {
     p_.r[k] = r;
     const double S = p_.area[k];
     double fn = S * p_.sigma[k], ft = S * p_.tau[k];
-    if (damp && (p_.linked[k] || p_.sigma[k] < 0)) {
+    if (damp && p_.contact[k]) {
       const double dvx = e_.vx[j] - e_.vx[i], dvy = e_.vy[j] - e_.vy[i];
       const double vn = dvx * nx + dvy * ny;
       const double vt = -dvx * ny + dvy * nx - (e_.omega[i] + e_.omega[j]) * 0.5 * r;

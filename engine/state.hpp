@@ -20,7 +20,7 @@ struct Elements {
   std::vector<std::uint16_t> material;             // index into Simulation::materials
   // least-squares sums of the step: A = Σ Δu⊗r (xx, xy, yx, yy), B = Σ r⊗r (xx, xy, yy)
   std::vector<double> a_xx, a_xy, a_yx, a_yy, b_xx, b_xy, b_yy;
-  // many-body predictor of this step: d sigma_mean (Pa)
+  // many-body drive of this step: D = c d sigma_mean - (2G/3K) a dP (Pa), laws/pore_fluid.hpp
   std::vector<double> dsigma_mean;
   // Love mean stress (tension positive) and the out-of-plane stress (plane strain only)
   std::vector<double> sxx, syy, sxy, szz;
@@ -29,6 +29,13 @@ struct Elements {
   // plasticity (only with a plastic material): accumulated plastic shear and volume strain,
   // and this step's return (scale M, trial and final mean stress)
   std::vector<double> gamma_p, theta_p, ret_m, ret_mean_tr, ret_mean_fin;
+  // pore fluid (only in a scene with a [fluid] table): pore volume (m³), fluid mass (kg),
+  // absolute pore pressure (Pa), the pressure the stresses carry (Pa), this step's pressure change
+  // applied to the stresses (Pa), boundary conductance to the reservoir (m²/(Pa s)), fixed-strain
+  // storage dm/dP (kg/Pa), reservoir flag (held at the boundary pressure), and a floor flag
+  std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied, dpressure;
+  std::vector<double> boundary_conductance, storage, fluid_dm;
+  std::vector<std::uint8_t> reservoir, floored;
 
   std::size_t size() const { return x.size(); }
 };
@@ -39,19 +46,23 @@ struct Pairs {
   std::vector<double> area;         // S_ij, contact length per unit thickness (m)
   std::vector<double> love_weight;  // q S / V (-), the pair's weight in the Love average
   std::vector<double> stiffness;    // k: d sigma = k d_r/r + ..., 2 G_i G_j/(G_i+G_j) x 2 (Pa)
-  std::vector<double> mb_i, mb_j;   // many-body weights of d sigma_mean of i and j (-)
+  std::vector<double> mb_i, mb_j;   // weights of the elements' many-body drives D_i, D_j (-)
   std::vector<double> strength;     // sigma_c of the pair (with scatter) (Pa)
   std::vector<double> strength_ratio;  // lambda (-)
   std::vector<double> friction;     // mu after breaking (-)
   std::vector<double> damping;      // viscous coefficient (N·s/m), 0 if undamped
   std::vector<std::uint8_t> linked; // 1 linked (bonded), 0 unlinked (contact only)
   std::vector<std::uint8_t> breakable;
+  std::vector<std::uint8_t> contact; // 1 if the skeleton transmits force: linked, or unlinked with
+                                     // compressive effective normal stress
   // state: specific normal and tangential force (Pa), tension positive
   std::vector<double> sigma, tau;
   // geometry at the start of the step (from positions): unit normal i→j and length
   std::vector<double> nx, ny, r;
   // increments of the step: d_r / r and d_l / r (-)
   std::vector<double> dr_r, dl_r;
+  // filtration (only with fluid and k > 0): conductance S k_ij / (eta r0) (m²/(Pa s))
+  std::vector<double> conductance;
 
   std::size_t size() const { return i.size(); }
 };

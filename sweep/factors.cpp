@@ -4,6 +4,7 @@
 #include <gsl/gsl_qrng.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -325,12 +326,12 @@ void read_sample(const Study& st, const toml::table& t, const std::string& file,
   const auto ranges = read_ranges(st, t, file, f.kind);
   for (const auto& r : ranges) f.keys.push_back(r.key);
   const std::size_t d = ranges.size();
-  std::mt19937_64 g(std::uint64_t(seed));
+  std::mt19937_64 g{static_cast<std::uint64_t>(seed)};
   if (f.kind == "lhs") {
     // One stratum per sample in every dimension; strata permuted independently per dimension.
     std::vector<std::vector<double>> cols(d);
     for (std::size_t k = 0; k < d; ++k) {
-      std::vector<std::int64_t> perm(std::size_t(n));
+      std::vector<std::int64_t> perm(static_cast<std::size_t>(n));
       for (std::int64_t i = 0; i < n; ++i) perm[std::size_t(i)] = i;
       for (std::size_t i = perm.size(); i > 1; --i) std::swap(perm[i - 1], perm[g() % i]);
       for (std::int64_t i = 0; i < n; ++i)
@@ -351,7 +352,10 @@ void read_sample(const Study& st, const toml::table& t, const std::string& file,
   gsl_qrng* q = gsl_qrng_alloc(gsl_qrng_sobol, static_cast<unsigned>(d));
   std::vector<double> u(d);
   for (std::int64_t i = 0; i < n; ++i) {
-    gsl_qrng_get(q, u.data());
+    // GSL's generator omits the origin, the first point of the Sobol sequence: prepend it so that
+    // the first 2^m points form a balanced net.
+    if (i == 0) std::fill(u.begin(), u.end(), 0.0);
+    else gsl_qrng_get(q, u.data());
     for (std::size_t k = 0; k < d; ++k) u[k] = std::fmod(u[k] + shift[k], 1.0);
     f.levels.push_back(level_from(ranges, u));
   }
@@ -393,16 +397,16 @@ SourceLoc loc_of(const toml::node& n, const std::string& file) {
 
 void check_key(const Study& st, const std::string& key, const SourceLoc& where) {
   if (st.is_variable(key) || find_param_spec(key)) return;
-  // Reuse the engine's message (with the keys of the same table as the fix) when it has a dot.
-  if (key.find('.') != std::string::npos) {
-    ParamSet tmp;
-    tmp.set(key, ParamValue{0.0}, where);  // throws "unknown key"
-  }
   std::string vars;
   for (const auto& [v, doc] : st.variables) vars += (vars.empty() ? "" : ", ") + v;
-  throw InputError(where, key, "", "unknown parameter (not a scene key, not a declared variable)",
-                   vars.empty() ? "a scene key such as loading.strain_rate, or declare it under [variables]"
-                                : "a scene key, or one of the variables " + vars);
+  // The keys of the same table make typos easy to fix.
+  std::string same;
+  if (const auto dot = key.find('.'); dot != std::string::npos)
+    for (const auto& p : param_specs())
+      if (p.key.rfind(key.substr(0, dot + 1), 0) == 0) same += (same.empty() ? "" : ", ") + p.key;
+  std::string fix = same.empty() ? "a scene key such as loading.strain_rate" : same;
+  fix += vars.empty() ? ", or declare a variable under [variables]" : ", or one of the variables " + vars;
+  throw InputError(where, key, "", "unknown parameter (not a scene key, not a declared variable)", fix);
 }
 
 ParamValue value_for(const Study& st, const std::string& key, const toml::node& n,

@@ -111,7 +111,7 @@ MpiSession::~MpiSession() {
 
 std::unique_ptr<Executor> make_mpi_farm(const MpiContext& ctx) { return std::make_unique<MpiFarm>(ctx); }
 
-void mpi_worker(const MpiContext& ctx, const Study& st, const Design& d,
+void mpi_worker(const MpiContext& ctx, const Study* st, const Design* d,
                 const std::filesystem::path& results_dir) {
   const std::string name = fmt::format("{}:{}/rank {}", host_name(), getpid(), ctx.rank);
   send_text("", 0, kReady);
@@ -121,7 +121,15 @@ void mpi_worker(const MpiContext& ctx, const Study& st, const Design& d,
     if (tag == kStop) return;
     const auto j = nlohmann::json::parse(s);
     Task t{j.at("point").get<std::size_t>(), j.at("run_id").get<std::string>(), j.at("attempt").get<int>()};
-    TaskResult r = execute(st, d.points.at(t.point), t, results_dir, name);
+    TaskResult r;
+    if (st && d && t.point < d->points.size()) {
+      r = execute(*st, d->points[t.point], t, results_dir, name);
+    } else {
+      r.task = t;
+      r.status = "error";
+      r.message = "worker rank " + std::to_string(ctx.rank) + " could not expand the study";
+      r.worker = name;
+    }
     send_text(to_json(r).dump(), 0, kResult);
   }
 }
@@ -137,7 +145,7 @@ MpiSession::~MpiSession() = default;
 std::unique_ptr<Executor> make_mpi_farm(const MpiContext&) {
   throw std::runtime_error("hca was built without MPI");
 }
-void mpi_worker(const MpiContext&, const Study&, const Design&, const std::filesystem::path&) {
+void mpi_worker(const MpiContext&, const Study*, const Design*, const std::filesystem::path&) {
   throw std::runtime_error("hca was built without MPI");
 }
 

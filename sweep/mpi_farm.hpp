@@ -33,7 +33,8 @@ class MpiSession {
 // Rank 0's side. Its destructor tells every worker to stop (also when rank 0 fails early).
 std::unique_ptr<Executor> make_mpi_farm(const MpiContext& ctx);
 // A worker's side: serves tasks until told to stop.
-void mpi_worker(const MpiContext& ctx, const Study& st, const Design& d,
+// `st` and `d` are null when this rank could not expand the study: it answers tasks with errors.
+void mpi_worker(const MpiContext& ctx, const Study* st, const Design* d,
                 const std::filesystem::path& results_dir);
 
 bool mpi_available();

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <thread>
 
 #include "sweep/design.hpp"
@@ -103,16 +104,31 @@ int run_sweep(const SweepOptions& o) {
   std::unique_ptr<Executor> farm;
   if (mpi.active && mpi.rank == 0 && !o.dry_run) farm = make_mpi_farm(mpi);  // stops workers on any exit
 
+  std::optional<Shard> shard = o.shard ? o.shard : shard_from_env();
+  auto db_of = [&](const Study& s) { return o.db.empty() ? default_db(s.name, shard) : o.db; };
+  auto dir_of = [](const std::string& db) {
+    return fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path();
+  };
+  if (mpi.active && mpi.rank > 0) {
+    // A worker expands the study itself; if that fails it still serves rank 0 (which fails the
+    // same way and stops it), answering any task with an error.
+    if (o.dry_run) return 0;
+    std::optional<Study> wst;
+    std::optional<Design> wd;
+    try {
+      wst = read_study(o.study_file);
+      wd = expand(*wst);
+    } catch (const std::exception&) {
+      wst.reset();
+      wd.reset();
+    }
+    mpi_worker(mpi, wst ? &*wst : nullptr, wd ? &*wd : nullptr, wst ? dir_of(db_of(*wst)) : fs::path("."));
+    return wd ? 0 : 2;
+  }
   const Study st = read_study(o.study_file);
   const Design d = expand(st);
-  std::optional<Shard> shard = o.shard ? o.shard : shard_from_env();
-  const std::string db = o.db.empty() ? default_db(st.name, shard) : o.db;
-  const fs::path results_dir = fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path();
-
-  if (mpi.active && mpi.rank > 0) {
-    if (!o.dry_run) mpi_worker(mpi, st, d, results_dir);
-    return 0;
-  }
+  const std::string db = db_of(st);
+  const fs::path results_dir = dir_of(db);
 
   // The distinct runs this invocation is responsible for, in design order.
   std::vector<std::size_t> mine;

@@ -23,6 +23,9 @@ void read_settings(Study& st, const toml::table& t, const std::string& file) {
                                            "snapshot_strains", "fields", "series"};
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
+    if (key == "base")
+      fail(loc_of(v, file), "study.base", "", "base belongs at the top of the file, before the first [table]",
+           "move `base = ...` above [study] (TOML puts it in the table above it)");
     if (!known.count(key))
       fail(loc_of(v, file), "study." + key, "", "unknown study setting",
            "name, description, policy, retries, snapshot_strains, fields, series");
@@ -227,8 +230,22 @@ Study read_study(const std::string& path) {
            "a scene file path relative to the study file");
     st.base = read_scene_file(st.base_file);
   } else if (const auto* t = base->as_table()) {
+    // [base] file = "scene.toml" plus [base.<table>] overrides, or scene tables only.
+    toml::table rest = *t;
+    if (const auto* f = t->get("file")) {
+      auto fname = f->value<std::string>();
+      if (!fname) fail(loc_of(*f, path), "base.file", "", "expected a file name", "file = \"../scenes/x.toml\"");
+      std::filesystem::path p(*fname);
+      if (p.is_relative()) p = std::filesystem::path(dir) / p;
+      st.base_file = p.lexically_normal().string();
+      if (!std::filesystem::exists(st.base_file))
+        fail(loc_of(*f, path), "base.file", "\"" + *fname + "\"", "base scene file not found (" + st.base_file + ")",
+             "a scene file path relative to the study file");
+      st.base = read_scene_file(st.base_file);
+      rest.erase("file");
+    }
     st.base.file = path;
-    read_scene_table(*t, path, st.base);
+    read_scene_table(rest, path, st.base);  // later values override the file's
   } else {
     fail(loc_of(*base, path), "base", "", "base is a file name or a table of scene tables",
          "base = \"scene.toml\" or [base.sample] ...");

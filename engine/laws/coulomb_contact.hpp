@@ -1,15 +1,22 @@
 #pragma once
 // Unlinked (broken) pair, model.md 5.2: compression only, tangential force limited by Coulomb
-// friction.
+// friction, both on the skeleton's (effective) normal stress when pore fluid is present:
 //
-//   sigma > 0 (tension)  -> sigma = tau = 0        (the faces separate)
-//   |tau| > mu |sigma|   -> tau = mu |sigma| sign(tau)
+//   sigma' = sigma + a P_gauge                (Biot; P_gauge = pair-mean P - P0; dry: sigma' = sigma)
+//   sigma' > 0 (tension)  -> sigma' = tau = 0  (the faces separate; the fluid still pushes them
+//                                               apart with a P_gauge: sigma = -a P_gauge)
+//   |tau| > mu |sigma'|   -> tau = mu |sigma'| sign(tau)
 #include <cmath>
 
 namespace hca::law {
 
 struct CoulombContact {
   double mu;
+  void limit(double& sigma, double& tau, double aP_gauge) const {
+    double eff = sigma + aP_gauge;
+    limit(eff, tau);
+    sigma = eff - aP_gauge;
+  }
   void limit(double& sigma, double& tau) const {
     if (sigma > 0) {
       sigma = 0;

@@ -26,10 +26,10 @@ TEST(Material, DerivesBaseSandstone) {
 }
 
 TEST(PairElastic, EqualMaterialsSplitEvenly) {
-  const auto law = law::PairElastic::between(5e9, 0.6, 5e9, 0.6);
+  const auto law = law::PairElastic::between(5e9, 5e9);
   EXPECT_DOUBLE_EQ(law.k_Pa, 10e9);  // 2G
-  EXPECT_DOUBLE_EQ(law.w_i, 0.3);    // c/2
-  EXPECT_DOUBLE_EQ(law.d_sigma(1e-4, 2e6, 4e6), 10e9 * 1e-4 + 0.3 * 6e6);
+  EXPECT_DOUBLE_EQ(law.w_i, 0.5);
+  EXPECT_DOUBLE_EQ(law.d_sigma(1e-4, 0.6 * 2e6, 0.6 * 4e6), 10e9 * 1e-4 + 0.3 * 6e6);
   EXPECT_DOUBLE_EQ(law.d_tau(2e-4), 2e6);
 }
 
@@ -37,8 +37,8 @@ TEST(PairElastic, UnequalMaterialsKeepNewtonThree) {
   // Solve the 2x2 split by hand: q(de_i + de_j) = dr with q = r/2, 2G_i de_i + c_i m_i = 2G_j de_j
   // + c_j m_j; both sides must give the returned d sigma.
   const double Gi = 4e9, Gj = 8e9, ci = 0.5, cj = 0.7, mi = 1e6, mj = -3e6, s = 2e-4;  // s=dr/r
-  const auto law = law::PairElastic::between(Gi, ci, Gj, cj);
-  const double ds = law.d_sigma(s, mi, mj);
+  const auto law = law::PairElastic::between(Gi, Gj);
+  const double ds = law.d_sigma(s, ci * mi, cj * mj);
   const double de_i = (ds - ci * mi) / (2 * Gi), de_j = (ds - cj * mj) / (2 * Gj);
   EXPECT_NEAR(de_i + de_j, 2 * s, 1e-15);
 }

@@ -1,0 +1,291 @@
+// Pore fluid: set-up of the fluid columns and boundaries, and the filtration stage (model.md
+// 6.3-6.6): mass transfer between neighbours and to drained faces, explicit with sub-steps or
+// implicit (backward Euler, Eigen's conjugate gradients). Mass moves only pairwise or across a
+// drained face, so a closed sample conserves it to rounding.
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "engine/simulation.hpp"
+
+namespace hca {
+
+struct Simulation::ImplicitFiltration {
+  Eigen::SparseMatrix<double> A;
+  std::vector<double*> diag;           // A(i, i)
+  std::vector<double*> off_ij, off_ji; // A(i, j), A(j, i) per pair
+  Eigen::VectorXd rhs, x;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+};
+
+law::PoreFluidElement Simulation::pore_fluid_law() const {
+  const Material& m = materials_[0];
+  const FluidParams& f = *scene_.fluid;
+  const bool ps = scene_.plane == Plane::stress;
+  law::PoreFluidElement pf{};
+  pf.K_Pa = m.bulk_modulus_Pa;
+  pf.Ks_Pa = m.grain_bulk_modulus_Pa;
+  pf.G_Pa = m.shear_modulus_Pa;
+  pf.lame_Pa = m.lame_lambda_Pa;
+  pf.a = m.biot_a;
+  pf.K_eff_Pa = ps ? m.k_plane_stress_Pa : m.bulk_modulus_Pa;
+  pf.beta_eff = ps ? m.beta_plane_stress : 1.0;
+  pf.K_fl_Pa = f.bulk_modulus_Pa;
+  pf.rho0 = f.density_kg_m3;
+  pf.P0_Pa = f.initial_pressure_Pa;
+  pf.biot_rule = f.biot_rule;
+  pf.plane_stress = ps;
+  if (!stages_.mechanics) pf.K_eff_Pa = 0;  // rigid skeleton: pore volumes fixed
+  return pf;
+}
+
+void Simulation::setup_fluid() {
+  const FluidParams& f = *scene_.fluid;
+  const Material& m = materials_[0];
+  const std::size_t N = e_.size(), P = p_.size();
+  const double d = lattice_.d;
+  e_.pore_volume.resize(N);
+  e_.fluid_mass.resize(N);
+  e_.pore_pressure.assign(N, f.initial_pressure_Pa);
+  e_.pressure_applied.assign(N, f.initial_pressure_Pa);
+  e_.dpressure.assign(N, 0.0);
+  e_.boundary_conductance.assign(N, 0.0);
+  e_.storage.assign(N, 0.0);
+  e_.fluid_dm.assign(N, 0.0);
+  e_.reservoir.assign(N, 0);
+  e_.floored.assign(N, 0);
+
+  const double k = m.permeability_m2, eta = f.viscosity_Pa_s;
+  stages_.filtration = k > 0;
+  // conductance of a pair: S k_ij / (eta r0) (harmonic mean of equal k is k)
+  p_.conductance.assign(P, 0.0);
+  if (stages_.filtration)
+    for (std::size_t q = 0; q < P; ++q) p_.conductance[q] = p_.area[q] * k / (eta * d);
+  const double C = stages_.filtration ? p_.area[0] * k / (eta * d) : 0.0;
+
+  // Faces (docs/model.md "Fluid boundaries"): each missing neighbour across a drained face is a
+  // ghost at the reservoir pressure mirrored antisymmetrically, i.e. conductance 2C to the
+  // reservoir; elements centred on a drained lateral face (the long rows' ends) are held at the
+  // reservoir pressure. Rows next to an impermeable platen lack two diagonals that carried 1/6
+  // of the x-Laplacian (bulk: in-row C d^2 + diagonals C d^2/2; such a row: C d^2 + C d^2/4):
+  // their in-row conductances are scaled by 1.25 so that the x-diffusion is the bulk's.
+  std::vector<int> row_count(lattice_.rows, 0);
+  std::vector<double> row_min(lattice_.rows, 1e300), row_max(lattice_.rows, -1e300);
+  for (std::size_t i = 0; i < N; ++i) {
+    const int r = lattice_.row[i];
+    ++row_count[r];
+    row_min[r] = std::min(row_min[r], lattice_.x[i]);
+    row_max[r] = std::max(row_max[r], lattice_.x[i]);
+  }
+  const int top = lattice_.rows - 1;
+  auto impermeable_row = [&](int r) {
+    return (r == 0 && f.bottom == FluidFace::impermeable) ||
+           (r == top && f.top == FluidFace::impermeable);
+  };
+  const double row_fix = 1.25;
+  if (stages_.filtration)
+    for (std::size_t q = 0; q < P; ++q) {
+      const int ri = lattice_.row[p_.i[q]], rj = lattice_.row[p_.j[q]];
+      if (ri == rj && impermeable_row(ri)) p_.conductance[q] *= row_fix;
+    }
+  for (std::size_t i = 0; i < N; ++i) {
+    const int r = lattice_.row[i];
+    const bool long_row = !lattice_.periodic_x && (r % 2 == 1);
+    const double x = lattice_.x[i];
+    const bool at_left = !lattice_.periodic_x && x == row_min[r];
+    const bool at_right = !lattice_.periodic_x && x == row_max[r];
+    if (!stages_.filtration) continue;  // k = 0: nothing crosses a face either
+    double cb = 0;
+    const double row_scale = impermeable_row(r) ? row_fix : 1.0;
+    if (at_left && f.left == FluidFace::drained) {
+      if (long_row) e_.reservoir[i] = 1;
+      else cb += 2 * C * row_scale;
+    }
+    if (at_right && f.right == FluidFace::drained) {
+      if (long_row) e_.reservoir[i] = 1;
+      else cb += 2 * C * row_scale;
+    }
+    if (r == 0 && f.bottom == FluidFace::drained) cb += 2 * 2 * C;
+    if (r == top && f.top == FluidFace::drained) cb += 2 * 2 * C;
+    e_.boundary_conductance[i] = cb;
+    if (cb > 0) boundary_elements_.push_back(std::uint32_t(i));
+    if (e_.reservoir[i]) reservoir_elements_.push_back(std::uint32_t(i));
+  }
+
+  const auto pf = pore_fluid_law();
+  for (std::size_t i = 0; i < N; ++i) {
+    e_.pore_volume[i] = m.porosity * e_.volume[i];
+    if (e_.reservoir[i]) e_.pore_pressure[i] = e_.pressure_applied[i] = f.boundary_pressure_Pa;
+    e_.fluid_mass[i] = pf.rho0 * e_.pore_volume[i] *
+                       (1 + (e_.pore_pressure[i] - pf.P0_Pa) / pf.K_fl_Pa);
+    e_.storage[i] = pf.storage(e_.fluid_mass[i], e_.pore_volume[i], e_.volume[i], m.porosity);
+  }
+  if (!stages_.filtration) return;
+
+  // explicit stability bound (model.md 6.6, Gershgorin): dt <= storage / (rho sum of conductances)
+  std::vector<double> csum(e_.boundary_conductance);
+  for (std::size_t q = 0; q < P; ++q) {
+    csum[p_.i[q]] += p_.conductance[q];
+    csum[p_.j[q]] += p_.conductance[q];
+  }
+  fluid_dt_bound_ = 1e300;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (e_.reservoir[i] || csum[i] <= 0) continue;
+    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    fluid_dt_bound_ = std::min(fluid_dt_bound_, e_.storage[i] / (rho * csum[i]));
+  }
+  const double sub = f.substep_safety * fluid_dt_bound_;
+  const int n_sub = int(std::ceil(dt_ / sub));
+  std::string mode = f.filtration;
+  if (mode == "auto") mode = n_sub > 40 ? "implicit" : "explicit";
+  stages_.implicit_filtration = mode == "implicit";
+  stages_.filtration_substeps = stages_.implicit_filtration ? 1 : std::max(1, n_sub);
+  if (!stages_.implicit_filtration) return;
+
+  implicit_ = std::make_shared<ImplicitFiltration>();
+  auto& im = *implicit_;
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t i = 0; i < N; ++i) t.emplace_back(int(i), int(i), 1.0);
+  for (std::size_t q = 0; q < P; ++q) {
+    t.emplace_back(int(p_.i[q]), int(p_.j[q]), 0.0);
+    t.emplace_back(int(p_.j[q]), int(p_.i[q]), 0.0);
+  }
+  im.A.resize(int(N), int(N));
+  im.A.setFromTriplets(t.begin(), t.end());
+  im.A.makeCompressed();
+  im.diag.resize(N);
+  for (std::size_t i = 0; i < N; ++i) im.diag[i] = &im.A.coeffRef(int(i), int(i));
+  im.off_ij.resize(P);
+  im.off_ji.resize(P);
+  for (std::size_t q = 0; q < P; ++q) {
+    im.off_ij[q] = &im.A.coeffRef(int(p_.i[q]), int(p_.j[q]));
+    im.off_ji[q] = &im.A.coeffRef(int(p_.j[q]), int(p_.i[q]));
+  }
+  im.rhs.resize(int(N));
+  im.x.resize(int(N));
+  im.cg.setTolerance(1e-12);
+  im.cg.setMaxIterations(2000);
+}
+
+void Simulation::filtration() {
+  if (stages_.implicit_filtration) filtration_implicit();
+  else filtration_explicit();
+  hold_reservoirs();
+  if (!stages_.mechanics) {
+    // rigid skeleton: the pressure follows the mass at fixed pore volume (equation of state)
+    const auto pf = pore_fluid_law();
+    for (std::size_t i = 0; i < e_.size(); ++i)
+      if (!e_.reservoir[i])
+        e_.pore_pressure[i] = e_.pressure_applied[i] =
+            std::max(0.0, pf.pressure(e_.fluid_mass[i], e_.pore_volume[i]));
+  }
+}
+
+// Explicit sub-steps. Each sub-step moves mass with the pressures of the previous one; the
+// pressures used for the fluxes follow the moved mass through the fixed-strain storage (feedback
+// of the "stress" rule included, model.md 11.13); the element stage of the next step recomputes
+// the pressure exactly from the masses.
+void Simulation::filtration_explicit() {
+  const int n = stages_.filtration_substeps;
+  const double h = dt_ / n, Pb = scene_.fluid->boundary_pressure_Pa;
+  const std::size_t N = e_.size(), P = p_.size();
+  double inflow = 0;
+  for (int s = 0; s < n; ++s) {
+    for (std::size_t q = 0; q < P; ++q) {
+      const auto i = p_.i[q], j = p_.j[q];
+      const double rho = 0.5 * (e_.fluid_mass[i] / e_.pore_volume[i] +
+                                e_.fluid_mass[j] / e_.pore_volume[j]);
+      const double dm = h * rho * p_.conductance[q] * (e_.pore_pressure[j] - e_.pore_pressure[i]);
+      e_.fluid_mass[i] += dm;
+      e_.fluid_mass[j] -= dm;
+      e_.fluid_dm[i] += dm;
+      e_.fluid_dm[j] -= dm;
+    }
+    for (const auto i : boundary_elements_) {
+      const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+      const double dm = h * rho * e_.boundary_conductance[i] * (Pb - e_.pore_pressure[i]);
+      e_.fluid_mass[i] += dm;
+      e_.fluid_dm[i] += dm;
+      inflow += dm;
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!e_.reservoir[i])
+        e_.pore_pressure[i] = std::max(0.0, e_.pore_pressure[i] + e_.fluid_dm[i] / e_.storage[i]);
+      e_.fluid_dm[i] = 0;
+    }
+  }
+  fluid_.reservoir_inflow_kg += inflow;
+}
+
+// Backward Euler: storage_i (P_i' - P_i) = dt [sum_j rho C_ij (P_j' - P_i') + rho C_b (P_b - P_i')],
+// reservoir elements fixed; then the masses move with the new pressures, pairwise.
+void Simulation::filtration_implicit() {
+  auto& im = *implicit_;
+  const std::size_t N = e_.size(), P = p_.size();
+  const double dt = dt_, Pb = scene_.fluid->boundary_pressure_Pa;
+  for (std::size_t i = 0; i < N; ++i) {
+    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    if (e_.reservoir[i]) {
+      *im.diag[i] = 1;
+      im.rhs[int(i)] = e_.pore_pressure[i];
+    } else {
+      *im.diag[i] = e_.storage[i] + dt * rho * e_.boundary_conductance[i];
+      im.rhs[int(i)] = e_.storage[i] * e_.pore_pressure[i] + dt * rho * e_.boundary_conductance[i] * Pb;
+    }
+    im.x[int(i)] = e_.pore_pressure[i];
+  }
+  for (std::size_t q = 0; q < P; ++q) {
+    const auto i = p_.i[q], j = p_.j[q];
+    const double rho = 0.5 * (e_.fluid_mass[i] / e_.pore_volume[i] +
+                              e_.fluid_mass[j] / e_.pore_volume[j]);
+    const double w = dt * rho * p_.conductance[q];
+    const bool ri = e_.reservoir[i], rj = e_.reservoir[j];
+    *im.off_ij[q] = (ri || rj) ? 0.0 : -w;
+    *im.off_ji[q] = (ri || rj) ? 0.0 : -w;
+    if (!ri) {
+      *im.diag[i] += w;
+      if (rj) im.rhs[int(i)] += w * e_.pore_pressure[j];
+    }
+    if (!rj) {
+      *im.diag[j] += w;
+      if (ri) im.rhs[int(j)] += w * e_.pore_pressure[i];
+    }
+  }
+  im.cg.compute(im.A);
+  im.x = im.cg.solveWithGuess(im.rhs, im.x);
+  fluid_.implicit_iterations += im.cg.iterations();
+  double inflow = 0;
+  for (std::size_t q = 0; q < P; ++q) {
+    const auto i = p_.i[q], j = p_.j[q];
+    const double rho = 0.5 * (e_.fluid_mass[i] / e_.pore_volume[i] +
+                              e_.fluid_mass[j] / e_.pore_volume[j]);
+    const double dm = dt * rho * p_.conductance[q] * (im.x[int(j)] - im.x[int(i)]);
+    e_.fluid_mass[i] += dm;
+    e_.fluid_mass[j] -= dm;
+  }
+  for (const auto i : boundary_elements_) {
+    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    const double dm = dt * rho * e_.boundary_conductance[i] * (Pb - im.x[int(i)]);
+    e_.fluid_mass[i] += dm;
+    inflow += dm;
+  }
+  for (std::size_t i = 0; i < N; ++i)
+    if (!e_.reservoir[i]) e_.pore_pressure[i] = std::max(0.0, im.x[int(i)]);
+  fluid_.reservoir_inflow_kg += inflow;
+}
+
+// Elements held at the reservoir pressure exchange whatever mass that takes with the reservoir.
+void Simulation::hold_reservoirs() {
+  const auto pf = pore_fluid_law();
+  const double Pb = scene_.fluid->boundary_pressure_Pa;
+  for (const auto i : reservoir_elements_) {
+    const double m = pf.rho0 * e_.pore_volume[i] * (1 + (Pb - pf.P0_Pa) / pf.K_fl_Pa);
+    fluid_.reservoir_inflow_kg += m - e_.fluid_mass[i];
+    e_.fluid_mass[i] = m;
+    e_.pore_pressure[i] = Pb;
+  }
+}
+
+}  // namespace hca

@@ -1,0 +1,73 @@
+#pragma once
+// Pore fluid of an element (model.md 6.1-6.2, 3.2, 11.10): the linear equation of state, the two
+// pore-volume rules, and the element's coupled (P, sigma_mean, V_pore) update at fixed fluid mass.
+//
+//   equation of state (seed eq. 5):  P = P0 + K_fl (m / (rho0 V_pore) - 1),  floored at P >= 0
+//   mean-stress closure with Biot:   d sigma_mean = K_eff tr2(d eps) - beta_eff a dP
+//       plane strain: K_eff = K,    beta_eff = 1
+//       plane stress: K_eff = K_ps, beta_eff = 1 - K/(lambda_L + 2G)
+//   pore volume, rule "stress" (6.1a):  d V_pore / V = (1/K - 1/Ks) d sigma_mean + d theta_p
+//   pore volume, rule "biot"   (6.1b):  d V_pore / V = a d theta + (a - phi)/Ks dP + d theta_p
+//       d theta = tr2 (plane strain), tr2 + d eps_zz, d eps_zz = (a dP - lambda_L tr2)/(lambda_L + 2G)
+//       (plane stress)
+//   pair drive (3.2, true moduli):   D = c d sigma_mean - (2G/(3K)) a dP   (dry: c d sigma_mean)
+//
+// The update solves  P(m, V_pore(dP)) - P_applied - dP = 0  for dP by Newton's method (the
+// equation of state is mildly nonlinear in V_pore); the fixed-strain gain
+//   g = K_fl a^2 beta_eff / (phi K)        (rule "stress")
+// amplifies flow-induced pressure changes by 1/(1 - g) and must stay below 1 (model.md 6.1, 11.13).
+#include <cmath>
+
+namespace hca::law {
+
+struct PoreFluidElement {
+  double K_Pa, Ks_Pa, G_Pa, lame_Pa, a;  // skeleton
+  double K_eff_Pa, beta_eff;             // plane closure
+  double K_fl_Pa, rho0, P0_Pa;           // fluid
+  bool biot_rule, plane_stress;
+
+  double pressure(double mass, double v_pore) const {
+    return P0_Pa + K_fl_Pa * (mass / (rho0 * v_pore) - 1);
+  }
+  // Pore-volume change for a pressure change dP at strain increment tr2 (plastic part excluded).
+  double dv_pore(double volume, double phi, double tr2, double dP) const {
+    if (!biot_rule) return volume * (1 / K_Pa - 1 / Ks_Pa) * d_mean(tr2, dP);
+    double dtheta = tr2;
+    if (plane_stress) dtheta += (a * dP - lame_Pa * tr2) / (lame_Pa + 2 * G_Pa);
+    return volume * (a * dtheta + (a - phi) / Ks_Pa * dP);
+  }
+  double d_mean(double tr2, double dP) const { return K_eff_Pa * tr2 - beta_eff * a * dP; }
+  double drive(double c, double dmean, double dP) const {
+    return c * dmean - 2 * G_Pa / (3 * K_Pa) * a * dP;
+  }
+
+  struct Update {
+    double dP, v_pore, floored;
+  };
+  // dP such that the pressure of (mass, v_pore + dv_pore(dP)) equals P_applied + dP; the floor
+  // P >= 0 (desaturation) caps it at dP = -P_applied.
+  Update solve(double mass, double v_pore, double volume, double phi, double tr2,
+               double P_applied) const {
+    double dP = 0;
+    for (int it = 0; it < 8; ++it) {
+      const double vp = v_pore + dv_pore(volume, phi, tr2, dP);
+      const double F = pressure(mass, vp) - P_applied - dP;
+      const double dvp_ddP = dv_pore(volume, phi, 0.0, 1.0);  // linear in dP
+      const double dF = -K_fl_Pa * mass / (rho0 * vp * vp) * dvp_ddP - 1;
+      const double step = F / dF;
+      dP -= step;
+      if (std::abs(step) <= 1e-13 * (std::abs(P_applied) + std::abs(dP) + 1)) break;
+    }
+    if (P_applied + dP < 0) return {-P_applied, v_pore + dv_pore(volume, phi, tr2, -P_applied), 1};
+    return {dP, v_pore + dv_pore(volume, phi, tr2, dP), 0};
+  }
+  // Fixed-strain storage ds = d m / d P (kg/Pa): how much mass a pressure rise takes up, feedback
+  // included (rule "stress": (1 - g) rho V_pore / K_fl).
+  double storage(double mass, double v_pore, double volume, double phi) const {
+    const double dvp = dv_pore(volume, phi, 0.0, 1.0);
+    // dP = K_fl/(rho0 vp) dm - K_fl m/(rho0 vp^2) dvp dP  ->  dm/dP = (rho0 vp/K_fl)(1 + K_fl m dvp/(rho0 vp^2))
+    return rho0 * v_pore / K_fl_Pa * (1 + K_fl_Pa * mass * dvp / (rho0 * v_pore * v_pore));
+  }
+};
+
+}  // namespace hca::law

@@ -1,0 +1,17 @@
+# Tests of sweep/: unit tests (GoogleTest) and end-to-end tests that drive the real `hca` binary
+# from Python scripts (Debian's /usr/bin/python3 with h5py; exit 77 = skipped).
+add_executable(sweep_tests test_expand.cpp test_run_id.cpp test_store.cpp)
+target_link_libraries(sweep_tests PRIVATE hca_sweep GTest::gtest_main)
+target_compile_definitions(sweep_tests PRIVATE HCA_SWEEP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(sweep_tests)
+
+find_program(HCA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(HCA_SYSTEM_PYTHON)
+  foreach(t malformed failures resume jobs fields mpi_shards)
+    add_test(NAME sweep_${t}
+             COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
+    set_tests_properties(sweep_${t} PROPERTIES
+      ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+      SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS sweep)
+  endforeach()
+endif()
