@@ -125,19 +125,13 @@ void Simulation::setup_fluid() {
   if (!stages_.filtration) return;
 
   // explicit stability bound (model.md 6.6, Gershgorin): dt <= storage / (rho sum of conductances)
-  std::vector<double> csum(e_.boundary_conductance);
+  conductance_sum_ = e_.boundary_conductance;
   for (std::size_t q = 0; q < P; ++q) {
-    csum[p_.i[q]] += p_.conductance[q];
-    csum[p_.j[q]] += p_.conductance[q];
+    conductance_sum_[p_.i[q]] += p_.conductance[q];
+    conductance_sum_[p_.j[q]] += p_.conductance[q];
   }
-  fluid_dt_bound_ = 1e300;
-  for (std::size_t i = 0; i < N; ++i) {
-    if (e_.reservoir[i] || csum[i] <= 0) continue;
-    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
-    fluid_dt_bound_ = std::min(fluid_dt_bound_, e_.storage[i] / (rho * csum[i]));
-  }
-  const double sub = f.substep_safety * fluid_dt_bound_;
-  const int n_sub = int(std::ceil(dt_ / sub));
+  fluid_dt_bound_ = explicit_bound();
+  const int n_sub = int(std::ceil(dt_ / (f.substep_safety * fluid_dt_bound_)));
   std::string mode = f.filtration;
   if (mode == "auto") mode = n_sub > 40 ? "implicit" : "explicit";
   stages_.implicit_filtration = mode == "implicit";
@@ -169,6 +163,16 @@ void Simulation::setup_fluid() {
   im.cg.setMaxIterations(2000);
 }
 
+double Simulation::explicit_bound() const {
+  double bound = 1e300;
+  for (std::size_t i = 0; i < e_.size(); ++i) {
+    if (e_.reservoir[i] || conductance_sum_[i] <= 0) continue;
+    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    bound = std::min(bound, e_.storage[i] / (rho * conductance_sum_[i]));
+  }
+  return bound;
+}
+
 void Simulation::filtration() {
   if (stages_.implicit_filtration) filtration_implicit();
   else filtration_explicit();
@@ -188,7 +192,10 @@ void Simulation::filtration() {
 // of the "stress" rule included, model.md 11.13); the element stage of the next step recomputes
 // the pressure exactly from the masses.
 void Simulation::filtration_explicit() {
-  const int n = stages_.filtration_substeps;
+  // the bound follows the storage (it shrinks where the pores close): re-derive it every step
+  const int n = std::max(stages_.filtration_substeps,
+                         int(std::ceil(dt_ / (scene_.fluid->substep_safety * explicit_bound()))));
+  fluid_.max_substeps = std::max<std::int64_t>(fluid_.max_substeps, n);
   const double h = dt_ / n, Pb = scene_.fluid->boundary_pressure_Pa;
   const std::size_t N = e_.size(), P = p_.size();
   double inflow = 0;

@@ -47,6 +47,7 @@ struct FluidLedger {
   std::int64_t ever_floored = 0;      // element-steps at the floor so far
   double first_floor_time_s = -1;
   std::int64_t implicit_iterations = 0;
+  std::int64_t max_substeps = 0;      // explicit filtration: most sub-steps one step needed
 };
 
 struct EnergyLedger {
@@ -116,6 +117,7 @@ class Simulation {
   void filtration_explicit();
   void filtration_implicit();
   void hold_reservoirs();
+  double explicit_bound() const;
 
   Scene scene_;
   Lattice lattice_;
@@ -135,6 +137,7 @@ class Simulation {
   std::vector<std::uint32_t> boundary_elements_, reservoir_elements_;
   std::uint32_t centre_ = 0;
   double fluid_dt_bound_ = 0;
+  std::vector<double> conductance_sum_;
   struct ImplicitFiltration;  // Eigen's sparse solver state (engine/filtration.cpp)
   std::shared_ptr<ImplicitFiltration> implicit_;
 };

@@ -176,6 +176,37 @@ void read_derive(Study& st, const toml::table& t, const std::string& file,
   }
 }
 
+// [base.<table>] tables next to [base] file = ...: scene values with their source locations
+// (read_scene_table cannot skip the `file` key, and copying a TOML table drops the locations).
+void read_base_overrides(const toml::table& t, const std::string& file, ParamSet& into) {
+  for (const auto& [tk, tn] : t) {
+    const std::string tname(tk.str());
+    if (tname == "file") continue;
+    const auto* tab = tn.as_table();
+    if (!tab)
+      fail(loc_of(tn, file), "base." + tname, "", "[base] holds `file` and scene tables only",
+           "[base.sample], [base.solid], ...");
+    into.mark_table(tname);
+    bool known = false;
+    for (const auto& p : param_specs())
+      if (p.key.rfind(tname + ".", 0) == 0) known = true;
+    if (!known)
+      fail(loc_of(tn, file), "[base." + tname + "]", "", "unknown table",
+           "scene, sample, solid, interface, fluid, loading, numerics, run, output");
+    for (const auto& [k, node] : *tab) {
+      const std::string key = tname + "." + std::string(k.str());
+      const SourceLoc w = loc_of(node, file);
+      ParamValue v;
+      if (auto b = node.value_exact<bool>()) v = *b;
+      else if (auto i = node.value_exact<std::int64_t>()) v = *i;
+      else if (auto d = node.value_exact<double>()) v = *d;
+      else if (auto str = node.value_exact<std::string>()) v = *str;
+      else fail(w, key, "", "unsupported value type", "a number, string or boolean");
+      into.set(key, std::move(v), w);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> Study::columns() const {
@@ -231,7 +262,6 @@ Study read_study(const std::string& path) {
     st.base = read_scene_file(st.base_file);
   } else if (const auto* t = base->as_table()) {
     // [base] file = "scene.toml" plus [base.<table>] overrides, or scene tables only.
-    toml::table rest = *t;
     if (const auto* f = t->get("file")) {
       auto fname = f->value<std::string>();
       if (!fname) fail(loc_of(*f, path), "base.file", "", "expected a file name", "file = \"../scenes/x.toml\"");
@@ -242,10 +272,12 @@ Study read_study(const std::string& path) {
         fail(loc_of(*f, path), "base.file", "\"" + *fname + "\"", "base scene file not found (" + st.base_file + ")",
              "a scene file path relative to the study file");
       st.base = read_scene_file(st.base_file);
-      rest.erase("file");
+      st.base.file = path;
+      read_base_overrides(*t, path, st.base);  // the study's values override the file's
+    } else {
+      st.base.file = path;
+      read_scene_table(*t, path, st.base);
     }
-    st.base.file = path;
-    read_scene_table(rest, path, st.base);  // later values override the file's
   } else {
     fail(loc_of(*base, path), "base", "", "base is a file name or a table of scene tables",
          "base = \"scene.toml\" or [base.sample] ...");

@@ -44,29 +44,39 @@ struct PoreFluidElement {
   struct Update {
     double dP, v_pore, floored;
   };
+  // Pores never close completely: V_pore >= 1e-3 V (the stress rule can drive it to zero in a
+  // crushed element after failure; the floor keeps the state finite and is counted).
+  static double v_pore_min(double volume) { return 1e-3 * volume; }
   // dP such that the pressure of (mass, v_pore + dv_pore(dP)) equals P_applied + dP; the floor
   // P >= 0 (desaturation) caps it at dP = -P_applied.
   Update solve(double mass, double v_pore, double volume, double phi, double tr2,
                double P_applied) const {
     double dP = 0;
+    const double vmin = v_pore_min(volume);
     for (int it = 0; it < 8; ++it) {
-      const double vp = v_pore + dv_pore(volume, phi, tr2, dP);
+      const double vp = std::max(vmin, v_pore + dv_pore(volume, phi, tr2, dP));
       const double F = pressure(mass, vp) - P_applied - dP;
       const double dvp_ddP = dv_pore(volume, phi, 0.0, 1.0);  // linear in dP
-      const double dF = -K_fl_Pa * mass / (rho0 * vp * vp) * dvp_ddP - 1;
+      // dF < 0 while the fixed-strain gain is below 1; beyond it the pores' feedback has no
+      // solution and the secant of a unit gain is used (counted as a floor)
+      const double dF = std::min(-K_fl_Pa * mass / (rho0 * vp * vp) * dvp_ddP - 1, -1e-3);
       const double step = F / dF;
       dP -= step;
       if (std::abs(step) <= 1e-13 * (std::abs(P_applied) + std::abs(dP) + 1)) break;
     }
-    if (P_applied + dP < 0) return {-P_applied, v_pore + dv_pore(volume, phi, tr2, -P_applied), 1};
-    return {dP, v_pore + dv_pore(volume, phi, tr2, dP), 0};
+    if (!std::isfinite(dP)) dP = 0;
+    if (P_applied + dP < 0)
+      return {-P_applied, std::max(vmin, v_pore + dv_pore(volume, phi, tr2, -P_applied)), 1};
+    const double vp = v_pore + dv_pore(volume, phi, tr2, dP);
+    return {dP, std::max(vmin, vp), vp < vmin ? 1.0 : 0.0};
   }
   // Fixed-strain storage ds = d m / d P (kg/Pa): how much mass a pressure rise takes up, feedback
   // included (rule "stress": (1 - g) rho V_pore / K_fl).
   double storage(double mass, double v_pore, double volume, double phi) const {
     const double dvp = dv_pore(volume, phi, 0.0, 1.0);
     // dP = K_fl/(rho0 vp) dm - K_fl m/(rho0 vp^2) dvp dP  ->  dm/dP = (rho0 vp/K_fl)(1 + K_fl m dvp/(rho0 vp^2))
-    return rho0 * v_pore / K_fl_Pa * (1 + K_fl_Pa * mass * dvp / (rho0 * v_pore * v_pore));
+    const double s = rho0 * v_pore / K_fl_Pa * (1 + K_fl_Pa * mass * dvp / (rho0 * v_pore * v_pore));
+    return std::max(s, 0.05 * rho0 * v_pore / K_fl_Pa);  // gain capped at 0.95
   }
 };
 
