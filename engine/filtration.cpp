@@ -136,8 +136,11 @@ void Simulation::setup_fluid() {
   if (mode == "auto") mode = n_sub > 40 ? "implicit" : "explicit";
   stages_.implicit_filtration = mode == "implicit";
   stages_.filtration_substeps = stages_.implicit_filtration ? 1 : std::max(1, n_sub);
-  if (!stages_.implicit_filtration) return;
+  if (stages_.implicit_filtration) setup_implicit();
+}
 
+void Simulation::setup_implicit() {
+  const std::size_t N = e_.size(), P = p_.size();
   implicit_ = std::make_shared<ImplicitFiltration>();
   auto& im = *implicit_;
   std::vector<Eigen::Triplet<double>> t;
@@ -159,7 +162,7 @@ void Simulation::setup_fluid() {
   }
   im.rhs.resize(int(N));
   im.x.resize(int(N));
-  im.cg.setTolerance(1e-12);
+  im.cg.setTolerance(1e-10);
   im.cg.setMaxIterations(2000);
 }
 
@@ -174,8 +177,21 @@ double Simulation::explicit_bound() const {
 }
 
 void Simulation::filtration() {
-  if (stages_.implicit_filtration) filtration_implicit();
-  else filtration_explicit();
+  if (stages_.implicit_filtration) {
+    filtration_implicit();
+  } else {
+    // the explicit bound follows the storage, which shrinks where pores close (a crushed element
+    // after failure): re-derive it every step, and take a backward-Euler step instead when it
+    // would need more than 8x the set-up sub-steps
+    const int n = int(std::ceil(dt_ / (scene_.fluid->substep_safety * explicit_bound())));
+    if (n > 8 * stages_.filtration_substeps) {
+      if (!implicit_) setup_implicit();
+      filtration_implicit();
+      ++fluid_.implicit_fallback_steps;
+    } else {
+      filtration_explicit(std::max(n, stages_.filtration_substeps));
+    }
+  }
   hold_reservoirs();
   if (!stages_.mechanics) {
     // rigid skeleton: the pressure follows the mass at fixed pore volume (equation of state)
@@ -191,10 +207,7 @@ void Simulation::filtration() {
 // pressures used for the fluxes follow the moved mass through the fixed-strain storage (feedback
 // of the "stress" rule included, model.md 11.13); the element stage of the next step recomputes
 // the pressure exactly from the masses.
-void Simulation::filtration_explicit() {
-  // the bound follows the storage (it shrinks where the pores close): re-derive it every step
-  const int n = std::max(stages_.filtration_substeps,
-                         int(std::ceil(dt_ / (scene_.fluid->substep_safety * explicit_bound()))));
+void Simulation::filtration_explicit(int n) {
   fluid_.max_substeps = std::max<std::int64_t>(fluid_.max_substeps, n);
   const double h = dt_ / n, Pb = scene_.fluid->boundary_pressure_Pa;
   const std::size_t N = e_.size(), P = p_.size();
@@ -260,8 +273,10 @@ void Simulation::filtration_implicit() {
       if (ri) im.rhs[int(j)] += w * e_.pore_pressure[i];
     }
   }
+  // solve for the change dP = P' - P (the tolerance then refers to the change, not to P)
+  im.rhs -= im.A * im.x;
   im.cg.compute(im.A);
-  im.x = im.cg.solveWithGuess(im.rhs, im.x);
+  im.x += im.cg.solve(im.rhs);
   fluid_.implicit_iterations += im.cg.iterations();
   double inflow = 0;
   for (std::size_t q = 0; q < P; ++q) {

@@ -254,6 +254,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
         fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_time_s) : nlohmann::json(nullptr);
     res.outcomes["implicit_filtration_iterations"] = fl.implicit_iterations;
     res.outcomes["filtration_max_substeps"] = fl.max_substeps;
+    res.outcomes["filtration_implicit_fallback_steps"] = fl.implicit_fallback_steps;
   }
   res.summary = {{"run_id", run_id(scene)},
                  {"scene", scene.resolved},

@@ -69,11 +69,11 @@ Material read_material(Getter& g, const std::string& t) {
                      fmt::format("give Poisson's ratio nu = (3K - E)/(6K) = {:.4g}", nu),
                      "E and K with nu in (-1, 0.5), i.e. E/3 < K, E < 9K");
   }
-  if (!(m.grain_bulk_modulus_Pa > m.bulk_modulus_Pa)) {
+  if (!(m.grain_bulk_modulus_Pa >= m.bulk_modulus_Pa)) {
     throw InputError(g.where(t + ".grain_bulk_modulus"), t + ".grain_bulk_modulus",
                      fmt::format("{}", m.grain_bulk_modulus_Pa),
-                     "gives a Biot coefficient a = 1 - K/Ks outside (0, 1]",
-                     fmt::format("Ks > K = {}", m.bulk_modulus_Pa));
+                     "gives a Biot coefficient a = 1 - K/Ks below 0",
+                     fmt::format("Ks >= K = {} (Ks = K: a = 0, no coupling)", m.bulk_modulus_Pa));
   }
   return m;
 }

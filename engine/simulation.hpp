@@ -48,6 +48,7 @@ struct FluidLedger {
   double first_floor_time_s = -1;
   std::int64_t implicit_iterations = 0;
   std::int64_t max_substeps = 0;      // explicit filtration: most sub-steps one step needed
+  std::int64_t implicit_fallback_steps = 0;  // steps that needed > 8x the set-up sub-steps
 };
 
 struct EnergyLedger {
@@ -114,7 +115,8 @@ class Simulation {
   void element_strain_impl();
   void setup_fluid();
   law::PoreFluidElement pore_fluid_law() const;
-  void filtration_explicit();
+  void filtration_explicit(int substeps);
+  void setup_implicit();
   void filtration_implicit();
   void hold_reservoirs();
   double explicit_bound() const;

@@ -142,7 +142,7 @@ void Simulation::element_strain_impl() {
     const double bxx = e_.b_xx[i], bxy = e_.b_xy[i], byy = e_.b_yy[i];
     const double det = bxx * byy - bxy * bxy;
     double tr2 = 0;
-    if (det > 1e-9 * (bxx + byy) * (bxx + byy)) {
+    if (det > 0.05 * (bxx + byy) * (bxx + byy)) {  // well posed: not (nearly) collinear pairs
       // (A B^-1)_xx + (A B^-1)_yy with B^-1 = [byy -bxy; -bxy bxx] / det
       tr2 = (e_.a_xx[i] * byy - e_.a_xy[i] * bxy - e_.a_yx[i] * bxy + e_.a_yy[i] * bxx) / det;
     }
