@@ -1,4 +1,4 @@
-add_executable(hca hca.cpp run_command.cpp)
+add_executable(hca hca.cpp run_command.cpp params_command.cpp)
 target_include_directories(hca PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hca PRIVATE hca_engine CLI11::CLI11)
 if(HCA_BUILD_SWEEP)
@@ -8,4 +8,12 @@ endif()
 if(HCA_BUILD_FIT)
   target_link_libraries(hca PRIVATE hca_fit)
   target_compile_definitions(hca PRIVATE HCA_HAVE_FIT)
+endif()
+if(HCA_BUILD_SWEEP AND HCA_BUILD_FIT)
+  # `hca fit STUDY.toml` / `hca plot STUDY.toml`: the fitter reads the study's results store.
+  target_sources(hca PRIVATE study_table.cpp)
+  target_compile_definitions(hca PRIVATE HCA_HAVE_STUDY_FIT)
+  set(HCA_BUILD_STUDY ON PARENT_SCOPE)  # tests/study/ (end-to-end study -> store -> fit) needs both
+else()
+  set(HCA_BUILD_STUDY OFF PARENT_SCOPE)
 endif()

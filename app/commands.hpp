@@ -5,4 +5,5 @@
 
 namespace hca::cli {
 void add_run_command(CLI::App& app);
+void add_params_command(CLI::App& app);
 }  // namespace hca::cli

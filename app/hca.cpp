@@ -11,15 +11,21 @@
 #ifdef HCA_HAVE_FIT
 #include "fit/fit_cli.hpp"
 #endif
+#ifdef HCA_HAVE_STUDY_FIT
+#include "app/study_table.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"hca: strength of fluid-saturated brittle materials by hybrid cellular automata"};
   app.require_subcommand(1);
   hca::cli::add_run_command(app);
+  hca::cli::add_params_command(app);
 #ifdef HCA_HAVE_SWEEP
   hca::sweep::add_cli(app);
 #endif
-#ifdef HCA_HAVE_FIT
+#ifdef HCA_HAVE_STUDY_FIT
+  hca::fit::add_cli(app, hca::cli::study_hooks());  // fit/plot also take a STUDY.toml (its results store)
+#elif defined(HCA_HAVE_FIT)
   hca::fit::add_cli(app);
 #endif
   try {

@@ -1,6 +1,6 @@
-// Element-steps per second of the engine on one core: a dry elastic-brittle sample and the same
-// with plasticity on, at about 1e3, 1e4 and 1e5 elements (uniaxial compression, plane stress for
-// the brittle case, plane strain for the plastic one).
+// Element-steps per second of the engine on one core: a dry elastic-brittle sample, the same with
+// plasticity on, the wet sample without and with filtration, at about 1e3, 1e4 and 1e5 elements
+// (uniaxial compression, plane stress except the plastic case, plane strain).
 //   ./build/bench/engine_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -12,7 +12,10 @@
 
 namespace {
 
-hca::Scene scene(int per_row, bool plastic) {
+enum class Model { brittle, plastic, undrained, coupled };
+
+hca::Scene scene(int per_row, Model model) {
+  const bool plastic = model == Model::plastic;
   hca::ParamSet p;
   const double d = 0.00025;
   auto set = [&](const std::string& s) { hca::apply_override(p, s, "bench"); };
@@ -23,11 +26,15 @@ hca::Scene scene(int per_row, bool plastic) {
     set("scene.plane=strain");
     set("solid.plasticity=true");
   }
+  if (model == Model::undrained || model == Model::coupled) {
+    p.mark_table("fluid");
+    set(model == Model::undrained ? "solid.permeability=0" : "solid.permeability=1e-15");
+  }
   return hca::resolve_scene(p);
 }
 
-void run(benchmark::State& state, bool plastic) {
-  hca::Simulation sim(scene(int(state.range(0)), plastic));
+void run(benchmark::State& state, Model model) {
+  hca::Simulation sim(scene(int(state.range(0)), model));
   for (int k = 0; k < 200; ++k) sim.step();  // leave the start-up
   for (auto _ : state) sim.step();
   const auto n = double(sim.elements().size());
@@ -36,12 +43,18 @@ void run(benchmark::State& state, bool plastic) {
       benchmark::Counter(n * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_DryElasticBrittle(benchmark::State& s) { run(s, false); }
-void BM_DryPlastic(benchmark::State& s) { run(s, true); }
+void BM_DryElasticBrittle(benchmark::State& s) { run(s, Model::brittle); }
+void BM_DryPlastic(benchmark::State& s) { run(s, Model::plastic); }
+// pore fluid coupled to the stresses, no transfer stage (k = 0)
+void BM_WetUndrained(benchmark::State& s) { run(s, Model::undrained); }
+// fully coupled: k = 1e-15 m^2 (A_fluid = 6e7 Pa at W = 10 mm), explicit filtration, 1 sub-step
+void BM_WetCoupled(benchmark::State& s) { run(s, Model::coupled); }
 
 }  // namespace
 
 // per_row 21, 66, 208 -> about 1.0e3, 1.0e4, 1.0e5 elements (H = 2W)
 BENCHMARK(BM_DryElasticBrittle)->Arg(21)->Arg(66)->Arg(208)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DryPlastic)->Arg(21)->Arg(66)->Arg(208)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WetUndrained)->Arg(21)->Arg(66)->Arg(208)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WetCoupled)->Arg(21)->Arg(66)->Arg(208)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

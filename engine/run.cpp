@@ -252,6 +252,10 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     res.outcomes["desaturation_element_steps"] = fl.ever_floored;
     res.outcomes["first_desaturation_time_s"] =
         fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_time_s) : nlohmann::json(nullptr);
+    res.outcomes["first_desaturation_x_m"] =
+        fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_x_m) : nlohmann::json(nullptr);
+    res.outcomes["first_desaturation_y_m"] =
+        fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_y_m) : nlohmann::json(nullptr);
     res.outcomes["implicit_filtration_iterations"] = fl.implicit_iterations;
     res.outcomes["filtration_max_substeps"] = fl.max_substeps;
     res.outcomes["filtration_implicit_fallback_steps"] = fl.implicit_fallback_steps;

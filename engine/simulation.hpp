@@ -45,7 +45,8 @@ struct FluidLedger {
   double reservoir_inflow_kg = 0;  // mass that entered from drained faces (negative: drained out)
   std::int64_t floored_elements = 0;  // elements whose pressure reached the P >= 0 floor (now)
   std::int64_t ever_floored = 0;      // element-steps at the floor so far
-  double first_floor_time_s = -1;
+  double first_floor_time_s = -1;     // when and where the floor (P >= 0, pores >= 1e-3 V)
+  double first_floor_x_m = 0, first_floor_y_m = 0;  // was first reached
   std::int64_t implicit_iterations = 0;
   std::int64_t max_substeps = 0;      // explicit filtration: most sub-steps one step needed
   std::int64_t implicit_fallback_steps = 0;  // steps that needed > 8x the set-up sub-steps

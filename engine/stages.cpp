@@ -165,6 +165,11 @@ void Simulation::element_strain_impl() {
         e_.pore_volume[i] = u.v_pore;
         e_.floored[i] = std::uint8_t(u.floored);
         floored += std::int64_t(u.floored);
+        if (u.floored && fluid_.first_floor_time_s < 0) {
+          fluid_.first_floor_time_s = time_;
+          fluid_.first_floor_x_m = e_.x[i];
+          fluid_.first_floor_y_m = e_.y[i];
+        }
       }
       e_.dpressure[i] = dP;
       e_.pressure_applied[i] += dP;
@@ -180,7 +185,6 @@ void Simulation::element_strain_impl() {
   if constexpr (Fluid) {
     fluid_.floored_elements = floored;
     fluid_.ever_floored += floored;
-    if (floored > 0 && fluid_.first_floor_time_s < 0) fluid_.first_floor_time_s = time_;
   }
 }
 template void Simulation::element_strain_impl<true, true>();

@@ -31,8 +31,42 @@ struct Args {
     std::uint64_t seed = 1;
     bool drop = false;
     // plot
-    std::string fit_json, series, out;
+    std::string fit_json, series, out, title, x_label, y_label, series_label;
 };
+
+// "fit-<law>", plus "-<y>" and "-vs-<x>" where they are not the law's defaults: the name of a study's fit
+// JSON and plot (CliHooks::output_prefix, record_fit's selection "name").
+std::string fit_name(const Args& a) {
+    std::string dx = "a_fluid_Pa", dy = "strength_Pa";
+    if (a.law != "collapse") {
+        try {
+            dx = find_law(a.law).x_column;
+            dy = find_law(a.law).y_column;
+        } catch (const FitError&) {
+        }
+    }
+    std::string n = "fit-" + a.law;
+    if (!a.y.empty() && a.y != dy) n += "-" + a.y;
+    if (!a.x.empty() && a.x != dx) n += "-vs-" + a.x;
+    return n;
+}
+
+// What `hca fit STUDY` hands to CliHooks::record_fit besides the fit JSON.
+nlohmann::json selection_of(const Args& a, const Table& t) {
+    nlohmann::json fix = nlohmann::json::object(), bound = nlohmann::json::object();
+    for (const auto& f : a.fix) fix[parse_fix(f).first] = parse_fix(f).second;
+    for (const auto& b : a.bound) {
+        const auto [name, lohi] = parse_bound(b);
+        bound[name] = {lohi.first, lohi.second};
+    }
+    nlohmann::json j = {{"law", a.law},       {"x", a.x},          {"y", a.y},
+                        {"sigma", a.sigma},   {"fix", fix},        {"bound", bound},
+                        {"seed", a.seed},     {"starts", a.starts}, {"bootstrap", a.bootstrap},
+                        {"drop_nonfinite", a.drop}, {"table_rows", t.rows.size()}, {"source", t.source},
+                        {"name", fit_name(a)}};
+    if (a.law == "collapse") j["normalize"] = a.normalize;
+    return j;
+}
 
 Table load(const Args& a, const CliHooks& h) {
     if (!a.data.empty() && !a.study.empty()) throw FitError("give either --data or STUDY, not both");
@@ -145,12 +179,14 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
                 std::cout << format_table(r);
                 if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
                 if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r.candidates.front().fit);
+                if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
                 return;
             }
             const FitResult r = fit_law(fa->law, t, fit_options(*fa));
             std::cout << format_table(r);
             if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
             if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r);
+            if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
         });
     });
 
@@ -159,18 +195,36 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
     add_common(plot, *pa, hooks);
     plot->add_option("--fit", pa->fit_json, "use the parameters of this fit JSON instead of fitting");
     plot->add_option("--series", pa->series, "one colour per distinct value of this column (e.g. loading.strain_rate)");
-    plot->add_option("--out", pa->out, "output prefix (default fit_<law>)");
+    plot->add_option("--out", pa->out, "output prefix (default fit_<law>; for a STUDY: results/<study>/fit-<law>[-<y>])");
+    plot->add_option("--title", pa->title, "title above the plot (default: the law's formula)");
+    plot->add_option("--x-label", pa->x_label, "x axis label (default: the law's, e.g. 'A_fluid [Pa]')");
+    plot->add_option("--y-label", pa->y_label, "y axis label; a label with '[Pa]' is shown in MPa (default: the law's)");
+    plot->add_option("--series-label", pa->series_label, "legend name of the --series column (default: the column)");
     plot->callback([pa, hooks] {
         guarded("plot", [&] {
             const Table t = load(*pa, hooks);
             PlotOptions po;
             po.series_column = pa->series;
-            po.out_prefix = pa->out.empty() ? "fit_" + pa->law : pa->out;
+            po.title = pa->title;
+            const std::string name = fit_name(*pa);
+            po.out_prefix = !pa->out.empty()                              ? pa->out
+                            : !pa->study.empty() && hooks.output_prefix ? hooks.output_prefix(pa->study, name)
+                                                                          : "fit_" + pa->law;
+            // labels given on the command line replace the law's; the series gets its legend name
+            auto relabel = [&](FitResult& fr) {
+                if (!pa->x_label.empty()) fr.x_label = pa->x_label;
+                if (!pa->y_label.empty()) fr.y_label = pa->y_label;
+            };
+            auto render = [&](nlohmann::json spec) {
+                if (!pa->series_label.empty() && spec.contains("series_label")) spec["series_label"] = pa->series_label;
+                render_plot(spec, po);
+            };
             if (pa->law == "collapse") {
                 if (!pa->fit_json.empty())
                     std::cerr << "hca plot: note: --fit is ignored for law 'collapse' (the collapse is recomputed)\n";
-                const CollapseResult r = collapse(t, collapse_options(*pa));
-                render_plot(plot_spec(r, t, po), po);
+                CollapseResult r = collapse(t, collapse_options(*pa));
+                relabel(r.candidates.front().fit);
+                render(plot_spec(r, t, po));
             } else if (!pa->fit_json.empty()) {
                 std::ifstream in(pa->fit_json);
                 if (!in) throw FitError(fmt::format("{}: cannot open file", pa->fit_json));
@@ -201,10 +255,12 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
                 for (auto& p : r.params)
                     for (const auto& s : law.specs({1.0, 2.0}, {1.0, 2.0}))
                         if (s.name == p.name) p.unit = s.unit;
-                render_plot(plot_spec(r, t, po), po);
+                relabel(r);
+                render(plot_spec(r, t, po));
             } else {
-                const FitResult r = fit_law(pa->law, t, fit_options(*pa));
-                render_plot(plot_spec(r, t, po), po);
+                FitResult r = fit_law(pa->law, t, fit_options(*pa));
+                relabel(r);
+                render(plot_spec(r, t, po));
             }
             std::cout << "wrote " << po.out_prefix << ".png and " << po.out_prefix << ".svg\n";
         });

@@ -1,9 +1,10 @@
 #pragma once
-// Subcommands `hca fit` and `hca plot` (CSV input). The hca main calls hca::fit::add_cli(app).
+// Subcommands `hca fit` and `hca plot` (CSV input, or a study through CliHooks). The hca main calls hca::fit::add_cli(app).
 #include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "fit/table.hpp"
 
@@ -13,6 +14,14 @@ struct CliHooks {
     /// If set, `fit` and `plot` also accept a positional STUDY argument; this loads its runs as a Table
     /// (e.g. from the sweep store). Either --data or STUDY must be given.
     std::function<Table(const std::string& study)> load_study;
+    /// If set, called after `hca fit STUDY ...` succeeded, with the fit's JSON (as --json writes it) and the
+    /// data selection (law, columns, --fix, --bound, seeds, ...): records the fit, e.g. as a row of the study
+    /// store's `fits` table and as results/<study>/fit-<law>.json. Its exceptions are reported like bad input.
+    std::function<void(const std::string& study, const nlohmann::json& fit, const nlohmann::json& selection)>
+        record_fit;
+    /// If set, the output prefix of `hca plot STUDY ...` when --out is not given (`name` = "fit_<law>" or
+    /// "fit_<law>_<y column>"), e.g. results/<study>/<name>.
+    std::function<std::string(const std::string& study, const std::string& name)> output_prefix;
 };
 
 /// Adds `fit` and `plot`. On bad input the callbacks print "hca fit: error: ..." to stderr and throw

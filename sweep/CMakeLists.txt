@@ -8,6 +8,7 @@ add_library(hca_sweep STATIC
   design.cpp
   store.cpp
   store_view.cpp
+  fits.cpp
   merge.cpp
   fields.cpp
   progress.cpp

@@ -46,6 +46,15 @@ CREATE TABLE series (
 CREATE TABLE sessions (
   id INTEGER PRIMARY KEY, started_at TEXT NOT NULL, finished_at TEXT, info TEXT NOT NULL);
 )sql",
+    // 1 -> 2: fits of strength laws to the study's runs (`hca fit STUDY.toml`; sweep/fits.hpp).
+    R"sql(
+CREATE TABLE fits (
+  id INTEGER PRIMARY KEY, created_at TEXT NOT NULL, law TEXT NOT NULL,
+  x_column TEXT NOT NULL, y_column TEXT NOT NULL, sigma_column TEXT NOT NULL DEFAULT '',
+  selection TEXT NOT NULL, parameters TEXT NOT NULL, quality TEXT NOT NULL,
+  constrained INTEGER NOT NULL, warnings TEXT NOT NULL, n_points INTEGER NOT NULL,
+  design_hash TEXT NOT NULL, code_version TEXT NOT NULL, json_file TEXT, result TEXT NOT NULL);
+)sql",
 };
 
 }  // namespace
@@ -130,10 +139,11 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
     exec("PRAGMA foreign_keys=ON");
     migrate();
   } else {
+    // Readers accept every version from 1 up: later migrations only add tables (v2: fits).
     Stmt v(db_, "PRAGMA user_version");
     v.step();
-    if (v.integer(0) != kSchemaVersion)
-      throw std::runtime_error(fmt::format("results store {}: schema version {} (this hca reads {}; "
+    if (v.integer(0) < 1 || v.integer(0) > kSchemaVersion)
+      throw std::runtime_error(fmt::format("results store {}: schema version {} (this hca reads 1 to {}; "
                                            "open it once with `hca sweep` to migrate)",
                                            path, v.integer(0), kSchemaVersion));
   }

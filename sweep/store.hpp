@@ -15,7 +15,7 @@
 
 namespace hca::sweep {
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;  // 1: study, points, runs, outcomes, series, sessions; 2: + fits
 
 // A prepared statement (RAII). Bind by 1-based index; step() returns true while rows come.
 class Stmt {

@@ -48,27 +48,34 @@ struct PoreFluidElement {
   // crushed element after failure; the floor keeps the state finite and is counted).
   static double v_pore_min(double volume) { return 1e-3 * volume; }
   // dP such that the pressure of (mass, v_pore + dv_pore(dP)) equals P_applied + dP; the floor
-  // P >= 0 (desaturation) caps it at dP = -P_applied.
+  // P >= 0 (desaturation) caps it at dP = -P_applied. V_pore is linear in dP, V = A + B dP, so
+  //   K_fl m/(rho0 (A + B x)) = c2 + x,  c2 = P_applied - P0 + K_fl
+  // is the quadratic B x^2 + (A + B c2) x + (A c2 - K_fl m/rho0) = 0, whose root that stays finite
+  // as B -> 0 is x = c/q, q = -(b + sign(b) sqrt(b^2 - 4 B c))/2 (no cancellation).
   Update solve(double mass, double v_pore, double volume, double phi, double tr2,
                double P_applied) const {
-    double dP = 0;
     const double vmin = v_pore_min(volume);
-    for (int it = 0; it < 8; ++it) {
-      const double vp = std::max(vmin, v_pore + dv_pore(volume, phi, tr2, dP));
-      const double F = pressure(mass, vp) - P_applied - dP;
-      const double dvp_ddP = dv_pore(volume, phi, 0.0, 1.0);  // linear in dP
-      // dF < 0 while the fixed-strain gain is below 1; beyond it the pores' feedback has no
-      // solution and the secant of a unit gain is used (counted as a floor)
-      const double dF = std::min(-K_fl_Pa * mass / (rho0 * vp * vp) * dvp_ddP - 1, -1e-3);
-      const double step = F / dF;
-      dP -= step;
-      if (std::abs(step) <= 1e-13 * (std::abs(P_applied) + std::abs(dP) + 1)) break;
+    const double A = v_pore + dv_pore(volume, phi, tr2, 0.0);
+    const double B = dv_pore(volume, phi, 0.0, 1.0);
+    const double c2 = P_applied - P0_Pa + K_fl_Pa;
+    const double b = A + B * c2, c = A * c2 - K_fl_Pa * mass / rho0;
+    const double disc = b * b - 4 * B * c;
+    double dP;
+    if (disc < 0 || !(b != 0)) {
+      dP = 0;  // no root: the fixed-strain gain exceeds 1 (counted as a floor below)
+    } else {
+      const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+      dP = c / q;
     }
     if (!std::isfinite(dP)) dP = 0;
-    if (P_applied + dP < 0)
-      return {-P_applied, std::max(vmin, v_pore + dv_pore(volume, phi, tr2, -P_applied)), 1};
-    const double vp = v_pore + dv_pore(volume, phi, tr2, dP);
-    return {dP, std::max(vmin, vp), vp < vmin ? 1.0 : 0.0};
+    bool floored = disc < 0;
+    if (P_applied + dP < 0) {
+      dP = -P_applied;
+      floored = true;
+    }
+    const double vp = A + B * dP;
+    if (vp < vmin) floored = true;
+    return {dP, std::max(vmin, vp), floored ? 1.0 : 0.0};
   }
   // Fixed-strain storage ds = d m / d P (kg/Pa): how much mass a pressure rise takes up, feedback
   // included (rule "stress": (1 - g) rho V_pore / K_fl).

@@ -10,3 +10,8 @@ gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:hca>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli_bad_input PROPERTIES LABELS engine)
+
+# docs/parameters.md is generated from the registry: it must be current.
+add_test(NAME parameters_doc_current
+         COMMAND sh -c "$<TARGET_FILE:hca> params --markdown | diff -u ${PROJECT_SOURCE_DIR}/docs/parameters.md -")
+set_tests_properties(parameters_doc_current PROPERTIES LABELS engine)

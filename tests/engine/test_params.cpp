@@ -116,3 +116,25 @@ TEST(Identity, RunIdStableUnderFormattingAndChangesWithPhysics) {
   apply_override(p, "solid.porosity=0.11", "--set");
   EXPECT_NE(run_id(resolve_scene(p)), run_id(a));
 }
+
+TEST(BadInput, StressRuleFeedbackTooStrong) {
+  // K_fl a^2/(phi0 K) = 2.2e9 * 0.65^2 / (0.05 * 12.5e9) = 1.49 >= 0.9: refused, "biot" suggested
+  const auto m = error_of("[solid]\nporosity = 0.05\n[fluid]\nviscosity = 1e-3\n");
+  EXPECT_NE(m.find("feedback gain"), std::string::npos) << m;
+  EXPECT_NE(m.find("1.49"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"biot\""), std::string::npos) << m;
+  EXPECT_NE(m.find("solid.porosity"), std::string::npos) << m;
+  EXPECT_EQ(error_of("[solid]\nporosity = 0.05\n[fluid]\npore_volume_rule = \"biot\"\n"), "");
+}
+
+TEST(BadInput, StressModeNeedsItsTargetAndDuration) {
+  EXPECT_NE(error_of("[loading]\nmode = \"stress\"\n").find("loading.target_stress"), std::string::npos);
+  EXPECT_NE(error_of("[loading]\nmode = \"stress\"\ntarget_stress = 1e6\n").find("run.max_time"),
+            std::string::npos);
+}
+
+TEST(BadInput, PeriodicSampleHasNoLateralFluidFaces) {
+  const auto m = error_of("[sample]\nperiodic_x = true\n[fluid]\nboundary_left = \"drained\"\n");
+  EXPECT_NE(m.find("fluid.boundary_left"), std::string::npos) << m;
+  EXPECT_NE(m.find("periodic"), std::string::npos) << m;
+}

@@ -1,0 +1,161 @@
+// `hca fit STUDY` / `hca plot STUDY`: the results view of a study's store as a fit Table, and the
+// record of each fit (JSON beside the store, a row of its `fits` table).
+#include "app/study_table.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "engine/run.hpp"
+#include "sweep/design.hpp"
+#include "sweep/fits.hpp"
+#include "sweep/runner.hpp"
+#include "sweep/store.hpp"
+#include "sweep/study.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hca::cli {
+
+namespace {
+
+bool is_study_file(const std::string& s) { return fs::path(s).extension() == ".toml"; }
+
+// Runs by status in the results view (one row per distinct run).
+std::map<std::string, std::int64_t> status_counts(sweep::Store& store) {
+  std::map<std::string, std::int64_t> m;
+  sweep::Stmt s(store.db(), "SELECT status, COUNT(*) FROM results GROUP BY status");
+  while (s.step()) m[s.text(0)] = s.integer(1);
+  return m;
+}
+
+// The fit JSON's parameters/quality/columns; for a collapse those of the best candidate.
+const nlohmann::json& main_fit(const nlohmann::json& fit) {
+  if (fit.value("law", "") == "collapse" && fit.contains("candidates") && !fit["candidates"].empty() &&
+      fit["candidates"][0].contains("fit"))
+    return fit["candidates"][0]["fit"];
+  return fit;
+}
+
+}  // namespace
+
+std::string study_db(const std::string& study) {
+  if (!is_study_file(study)) return study;
+  return sweep::default_db(sweep::read_study(study).name, std::nullopt);
+}
+
+fit::Table load_study_table(const std::string& study) {
+  const std::string db = study_db(study);
+  if (!fs::exists(db))
+    throw std::runtime_error(fmt::format("{}: no results store {} (run `hca sweep {}` first)", study, db, study));
+  sweep::Store store(db, sweep::Store::Mode::read);
+  if (is_study_file(study)) {
+    // The store may hold an older design of the study: say so (the fit then uses what is stored).
+    const sweep::Study st = sweep::read_study(study);
+    const auto stored = store.study();
+    if (stored && stored->design_hash != sweep::expand(st).hash)
+      std::cerr << fmt::format("hca: note: {} holds another design of study '{}' than {} (run `hca sweep` to "
+                               "update it); using the stored runs\n",
+                               db, st.name, study);
+  }
+  fit::Table t;
+  t.source = db + " (results view)";
+  sweep::Stmt s(store.db(), "SELECT * FROM results ORDER BY point");
+  const int n = s.columns();
+  int status_col = -1;
+  std::vector<int> keep;
+  for (int c = 0; c < n; ++c) {
+    const std::string name = s.name(c);
+    if (name == "status") status_col = c;
+    if (name == "run_id" || name == "status" || name == "message") continue;
+    keep.push_back(c);
+    t.columns.push_back(name);
+  }
+  std::map<std::string, std::vector<std::int64_t>> left_out;  // status -> points
+  while (s.step()) {
+    const std::string status = status_col >= 0 ? s.text(status_col) : "ok";
+    if (status != "ok") {
+      left_out[status].push_back(s.integer(0));
+      continue;
+    }
+    std::vector<double> row;
+    row.reserve(keep.size());
+    for (int c : keep) {
+      const int ty = s.type(c);
+      row.push_back(ty == SQLITE_INTEGER || ty == SQLITE_FLOAT ? s.real(c) : std::numeric_limits<double>::quiet_NaN());
+    }
+    t.rows.push_back(std::move(row));
+  }
+  if (!left_out.empty()) {
+    std::string what;
+    for (const auto& [status, points] : left_out) {
+      std::string pts;
+      for (std::size_t i = 0; i < points.size() && i < 8; ++i) pts += (i ? "," : "") + std::to_string(points[i]);
+      if (points.size() > 8) pts += ",...";
+      what += fmt::format("{}{} {} (point {})", what.empty() ? "" : ", ", points.size(), status, pts);
+    }
+    std::cerr << fmt::format("hca: note: {}: using the {} runs with status ok; left out: {}\n", db, t.rows.size(), what);
+  }
+  if (t.rows.empty()) throw std::runtime_error(fmt::format("{}: no run with status ok yet", db));
+  return t;
+}
+
+std::string study_output_prefix(const std::string& study, const std::string& name) {
+  const fs::path dir = fs::path(study_db(study)).parent_path();
+  if (!dir.empty()) fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+void record_study_fit(const std::string& study, const nlohmann::json& fit, const nlohmann::json& selection) {
+  const std::string db = study_db(study);
+  const std::string name = selection.value("name", "fit-" + selection.value("law", std::string("law")));
+  const fs::path json_path = fs::path(study_output_prefix(study, name + ".json"));
+  {
+    std::ofstream out(json_path);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write file", json_path.string()));
+    out << fit.dump(2) << '\n';
+  }
+  sweep::Store store(db, sweep::Store::Mode::write);  // migrates a version-1 store (adds `fits`)
+  const nlohmann::json& f = main_fit(fit);
+  sweep::FitRecord r;
+  r.law = fit.value("law", selection.value("law", std::string()));
+  const nlohmann::json cols = f.value("columns", nlohmann::json::object());
+  r.x_column = cols.value("x", std::string());
+  r.y_column = cols.value("y", std::string());
+  r.sigma_column = cols.value("sigma", std::string());
+  if (r.law == "collapse") r.x_column = "A_fluid C_solid (" + fit.value("best", std::string("?")) + ")";
+  nlohmann::json sel = selection;
+  sel["study"] = study;
+  sel["store"] = db;
+  if (sel.value("x", std::string()).empty()) sel["x"] = r.x_column;  // the columns the fit used
+  if (sel.value("y", std::string()).empty()) sel["y"] = r.y_column;
+  sel["statuses_used"] = {"ok"};
+  sel["runs_by_status"] = status_counts(store);
+  r.selection = sel;
+  r.parameters = f.value("parameters", nlohmann::json::object());
+  r.quality = f.value("quality", nlohmann::json::object());
+  r.constrained = f.value("constrained", true);
+  r.warnings = fit.value("warnings", nlohmann::json::array());
+  r.n_points = r.quality.value("n_points", std::int64_t(0));
+  r.code_version = hca::provenance().value("code_version", std::string("unknown"));
+  r.json_file = json_path.filename().string();
+  r.result = fit;
+  const std::int64_t id = sweep::add_fit(store, r);
+  std::cout << fmt::format("recorded fit {} in {} (table fits); wrote {}\n", id, db, json_path.string());
+}
+
+fit::CliHooks study_hooks() {
+  fit::CliHooks h;
+  h.load_study = load_study_table;
+  h.record_fit = record_study_fit;
+  h.output_prefix = study_output_prefix;
+  return h;
+}
+
+}  // namespace hca::cli
