@@ -58,11 +58,17 @@ void Simulation::setup_fluid() {
   e_.floored.assign(N, 0);
 
   const double k = m.permeability_m2, eta = f.viscosity_Pa_s;
+  e_.permeability.resize(N);
+  for (std::size_t i = 0; i < N; ++i) e_.permeability[i] = materials_[e_.material[i]].permeability_m2;
   stages_.filtration = k > 0;
-  // conductance of a pair: S k_ij / (eta r0) (harmonic mean of equal k is k)
+  // conductance of a pair: S k_ij / (eta r0), k_ij the harmonic mean of the two elements' k
   p_.conductance.assign(P, 0.0);
   if (stages_.filtration)
-    for (std::size_t q = 0; q < P; ++q) p_.conductance[q] = p_.area[q] * k / (eta * d);
+    for (std::size_t q = 0; q < P; ++q) {
+      const double ki = e_.permeability[p_.i[q]], kj = e_.permeability[p_.j[q]];
+      const double kij = (ki > 0 && kj > 0) ? 2 * ki * kj / (ki + kj) : 0.0;
+      p_.conductance[q] = p_.area[q] * kij / (eta * d);
+    }
   const double C = stages_.filtration ? p_.area[0] * k / (eta * d) : 0.0;
 
   // Faces (docs/model.md "Fluid boundaries"): each missing neighbour across a drained face is a

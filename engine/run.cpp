@@ -38,14 +38,8 @@ void write_series_csv(const std::filesystem::path& path, const Series& s) {
   }
 }
 
-struct Profile {
-  std::string label;
-  double strain = 0, stress = 0;
-  std::vector<double> x, pressure, mean;
-};
-
 // Pore pressure and mean stress along the mid-height row.
-void take_profile(const Simulation& sim, Profile& p) {
+void take_profile(const Simulation& sim, ProbeProfile& p) {
   const auto& e = sim.elements();
   const auto& row = sim.mid_row();
   p.x.resize(row.size());
@@ -60,7 +54,7 @@ void take_profile(const Simulation& sim, Profile& p) {
   }
 }
 
-void write_profiles_csv(const std::filesystem::path& path, const std::vector<Profile>& ps) {
+void write_profiles_csv(const std::filesystem::path& path, const std::vector<ProbeProfile>& ps) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write " + path.string());
   f << "label,axial_strain,axial_stress_Pa,x_m,pore_pressure_Pa,sigma_mean_Pa\n";
@@ -132,8 +126,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   const double mass0 = fluid ? sim.total_fluid_mass() : 0.0;
   double peak_centre_pressure = fluid ? sim.elements().pore_pressure[sim.centre_element()] : NAN;
   double centre_pressure_at_peak = peak_centre_pressure;
-  std::vector<Profile> profiles;
-  Profile at_peak;
+  std::vector<ProbeProfile> profiles;
+  ProbeProfile at_peak;
   at_peak.label = "peak";
   const double profile_every = scene.limits.profile_every_strain;
   double next_profile = profile_every;
@@ -161,7 +155,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       peak_centre_pressure =
           std::max(peak_centre_pressure, sim.elements().pore_pressure[sim.centre_element()]);
     if (profile_every > 0 && strain >= next_profile) {
-      Profile p;
+      ProbeProfile p;
       p.label = fmt::format("strain_{:.6g}", next_profile);
       p.strain = strain;
       p.stress = stress;
@@ -265,11 +259,12 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
                  {"derived", derived},
                  {"outcomes", res.outcomes},
                  {"provenance", provenance()}};
+  if (!at_peak.x.empty()) profiles.push_back(at_peak);
+  res.profiles = profiles;
   if (!opt.out_dir.empty()) {
     std::filesystem::create_directories(opt.out_dir);
     write_series_csv(opt.out_dir / "series.csv", res.series);
     std::ofstream(opt.out_dir / "summary.json") << res.summary.dump(2) << "\n";
-    if (!at_peak.x.empty()) profiles.push_back(at_peak);
     write_profiles_csv(opt.out_dir / "profiles.csv", profiles);
   }
   return res;

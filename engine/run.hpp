@@ -22,6 +22,13 @@ struct Series {
   std::vector<std::vector<double>> rows;
 };
 
+// Pore pressure and mean stress along the probe line (the mid-height row) at one moment.
+struct ProbeProfile {
+  std::string label;  // "peak", "strain_0.001", ...
+  double strain = 0, stress = 0;  // axial, in the loading sense
+  std::vector<double> x, pressure, mean;  // m, Pa (absolute), Pa (tension positive)
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;  // empty: write nothing
   bool print_stages = false;      // print the stage list and derived numerics to stderr
@@ -36,6 +43,7 @@ struct RunResult {
   nlohmann::json outcomes;   // scalar outcomes (strength_Pa, strain_at_peak, ...)
   nlohmann::json summary;    // the whole run record (scene, derived numerics, outcomes, provenance)
   Series series;
+  std::vector<ProbeProfile> profiles;  // at output.profile_every_strain and at the peak
 };
 
 RunResult run_scene(const Scene& scene, const RunOptions& options = {});

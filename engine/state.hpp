@@ -35,6 +35,7 @@ struct Elements {
   // storage dm/dP (kg/Pa), reservoir flag (held at the boundary pressure), and a floor flag
   std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied, dpressure;
   std::vector<double> boundary_conductance, storage, fluid_dm;
+  std::vector<double> permeability;  // k of the element (m²); pairs use the harmonic mean
   std::vector<std::uint8_t> reservoir, floored;
 
   std::size_t size() const { return x.size(); }

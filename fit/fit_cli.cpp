@@ -32,6 +32,7 @@ struct Args {
     bool drop = false;
     // plot
     std::string fit_json, series, out, title, x_label, y_label, series_label;
+    std::vector<std::string> hlines;
 };
 
 // "fit-<law>", plus "-<y>" and "-vs-<x>" where they are not the law's defaults: the name of a study's fit
@@ -200,6 +201,7 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
     plot->add_option("--x-label", pa->x_label, "x axis label (default: the law's, e.g. 'A_fluid [Pa]')");
     plot->add_option("--y-label", pa->y_label, "y axis label; a label with '[Pa]' is shown in MPa (default: the law's)");
     plot->add_option("--series-label", pa->series_label, "legend name of the --series column (default: the column)");
+    plot->add_option("--hline", pa->hlines, "reference level VALUE=LABEL in y units, drawn dashed (repeatable)");
     plot->callback([pa, hooks] {
         guarded("plot", [&] {
             const Table t = load(*pa, hooks);
@@ -217,6 +219,12 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
             };
             auto render = [&](nlohmann::json spec) {
                 if (!pa->series_label.empty() && spec.contains("series_label")) spec["series_label"] = pa->series_label;
+                for (const auto& h : pa->hlines) {
+                    const auto eq = h.find('=');
+                    const std::string v = h.substr(0, eq);
+                    spec["hlines"].push_back({{"y", parse_double(v, fmt::format("--hline {}", h))},
+                                              {"label", eq == std::string::npos ? v : h.substr(eq + 1)}});
+                }
                 render_plot(spec, po);
             };
             if (pa->law == "collapse") {

@@ -26,15 +26,19 @@ $HCA export "$STUDY" --out "$OUT/results.csv"
 $HCA fit "$STUDY" --law logistic --x a_fluid_Pa --y strength_Pa
 $HCA fit "$STUDY" --law logistic --x a_fluid_Pa --y first_failure_stress_Pa
 
+# reference levels: eq. 11 (undrained, from the engine's outcome sigma_min_eq11_Pa) and sigma_c (dry)
+SMIN=$(/usr/bin/python3 -c "import csv,sys; print(next(csv.DictReader(open(sys.argv[1])))['sigma_min_eq11_Pa'])" "$OUT/results.csv")
+SMIN_MPA=$(/usr/bin/python3 -c "print(f'{$SMIN / 1e6:.2f}')")
+HLINES=(--hline "$SMIN=eq. 11: sigma_min = $SMIN_MPA MPa (undrained limit)" --hline "70e6=sigma_c = 70 MPa (the dry strength)")
 XLABEL='$A_\mathrm{fluid} = \dot\varepsilon\,\eta\,\varphi_0 W^2/(4k)$ [Pa]   (engine outcome a_fluid_Pa)'
 SERIES='$\dot\varepsilon$ [1/s]'
 $HCA plot "$STUDY" --law logistic --fit "$OUT/fit-logistic.json" --series loading.strain_rate \
-  --out "$OUT/fig1-quick" --x-label "$XLABEL" --series-label "$SERIES" \
+  --out "$OUT/fig1-quick" "${HLINES[@]}" --x-label "$XLABEL" --series-label "$SERIES" \
   --y-label '$\sigma_\mathrm{comp}$ = peak axial stress [Pa]' \
   --title 'Fig. 1a (quick): b = $\varphi_0$ = 0.1, W = 10 mm, W/d = 20; eq. 13 fitted to the peak strength'
 $HCA plot "$STUDY" --law logistic --fit "$OUT/fit-logistic-first_failure_stress_Pa.json" \
   --y first_failure_stress_Pa --series loading.strain_rate \
-  --out "$OUT/fig1-quick-first-failure" --x-label "$XLABEL" --series-label "$SERIES" \
+  --out "$OUT/fig1-quick-first-failure" "${HLINES[@]}" --x-label "$XLABEL" --series-label "$SERIES" \
   --y-label 'stress at the first pair failure [Pa]' \
   --title 'Fig. 1a (quick): b = $\varphi_0$ = 0.1, W = 10 mm, W/d = 20; eq. 13 fitted to the first failure'
 

@@ -4,7 +4,8 @@
 usage: plot_fit.py SPEC.json PREFIX   -> PREFIX.png, PREFIX.svg
 
 The spec holds the data points (optionally with a series value each), the fitted curve on a grid,
-residuals, axis labels with units, whether x is logarithmic and legend lines with the parameters.
+residuals, axis labels with units, whether x is logarithmic, legend lines with the parameters and,
+optionally, reference levels ("hlines": [{"y", "label"}], drawn dashed).
 Headless: matplotlib's Agg backend.
 """
 import json
@@ -53,16 +54,28 @@ def main(argv):
     if series:
         keys = sorted({s for s in series if s is not None}) + ([None] if None in series else [])
         cmap = plt.get_cmap("viridis")
+        # one colour and one marker per series (larger markers first), so rows that coincide stay visible
+        markers = ["o", "s", "^", "D", "v", "P", "X", "<", ">"]
         for k, key in enumerate(keys):
             idx = [i for i, s in enumerate(series) if s == key]
             col = cmap(0.0 if len(keys) == 1 else k / (len(keys) - 1) * 0.9)
+            mk = markers[k % len(markers)]
+            ms = max(3.0, 7.0 - 1.2 * k)
             lab = f"{spec.get('series_label', 'series')} = {fmt_series(key)}"
-            ax.plot([x[i] for i in idx], [ys[i] for i in idx], "o", ms=4.5, color=col, label=lab, alpha=0.85)
-            axr.plot([x[i] for i in idx], [rs[i] for i in idx], "o", ms=3.5, color=col, alpha=0.85)
+            ax.plot([x[i] for i in idx], [ys[i] for i in idx], mk, ms=ms, color=col, label=lab, alpha=0.85,
+                    mfc="none" if k == 0 and len(keys) > 1 else col)
+            axr.plot([x[i] for i in idx], [rs[i] for i in idx], mk, ms=ms * 0.8, color=col, alpha=0.85,
+                     mfc="none" if k == 0 and len(keys) > 1 else col)
     else:
         ax.plot(x, ys, "o", ms=4.5, color="tab:blue", label="data", alpha=0.85)
         axr.plot(x, rs, "o", ms=3.5, color="tab:blue", alpha=0.85)
     ax.plot(cx, cys, "-", color="tab:red", lw=1.8, label="fit")
+    # optional reference levels (spec "hlines": [{"y": value in y units, "label": text}], `hca plot --hline`)
+    for h in spec.get("hlines", []):
+        yv = h["y"] * yscale
+        ax.axhline(yv, color="0.35", lw=1.0, ls="--", zorder=0)
+        ax.annotate(h.get("label", ""), xy=(0.99, yv), xycoords=("axes fraction", "data"), xytext=(0, 2),
+                    textcoords="offset points", fontsize=7.5, color="0.3", va="bottom", ha="right")
     axr.axhline(0.0, color="tab:red", lw=1.0)
     if spec.get("logx"):
         ax.set_xscale("log")

@@ -79,7 +79,8 @@ TaskResult execute(const Study& st, const Point& point, const Task& task,
                     {"study", st.name},
                     {"model_version", kModelVersion},
                     {"code_version", r.provenance.value("code_version", "")},
-                    {"scene", point.scene.resolved.dump()}});
+                    {"scene", point.scene.resolved.dump()}},
+                   res.profiles);
       r.fields_file = rel;
     }
   } catch (const std::exception& e) {

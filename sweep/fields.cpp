@@ -141,7 +141,7 @@ std::string xdmf_text(const std::string& h5_name, const std::vector<Snapshot>& s
 }
 
 void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& snaps,
-                  const nlohmann::json& attrs) {
+                  const nlohmann::json& attrs, const std::vector<ProbeProfile>& profiles) {
   std::filesystem::create_directories(h5.parent_path());
   const auto tmp = std::filesystem::path(h5.string() + ".tmp");
   {
@@ -177,6 +177,20 @@ void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& 
         if (s.count) H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, vertex.data());
       }
       for (const auto& [name, v] : s.fields) write_array(g.id, name, v.data(), v.size(), 1);
+    }
+    // probe profiles: pore pressure and mean stress along the mid-height row
+    H5 proot{H5Gcreate2(file.id, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
+    check(proot.id, "create /profiles");
+    for (std::size_t k = 0; k < profiles.size(); ++k) {
+      const auto& p = profiles[k];
+      H5 g{H5Gcreate2(proot.id, fmt::format("{:04d}", k).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
+      check(g.id, "create a profile group");
+      attr_string(g.id, "label", p.label);
+      attr_double(g.id, "axial_strain", p.strain);
+      attr_double(g.id, "axial_stress_Pa", p.stress);
+      write_array(g.id, "x", p.x.data(), p.x.size(), 1);
+      write_array(g.id, "pore_pressure", p.pressure.data(), p.pressure.size(), 1);
+      write_array(g.id, "sigma_mean", p.mean.data(), p.mean.size(), 1);
     }
   }
   std::filesystem::rename(tmp, h5);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/run.hpp"
+
 namespace hca {
 class Simulation;
 }
@@ -27,8 +29,9 @@ struct Snapshot {
 Snapshot capture(const Simulation& sim, const std::string& label);
 
 // Writes `h5` (and `h5` with extension .xmf) atomically. `attrs`: string/number root attributes.
+// `profiles`: the run's probe profiles (engine RunResult::profiles), under /profiles/NNNN.
 void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& snaps,
-                  const nlohmann::json& attrs);
+                  const nlohmann::json& attrs, const std::vector<ProbeProfile>& profiles = {});
 
 // The XDMF text for snapshots stored in the HDF5 file named `h5_name` (same folder).
 std::string xdmf_text(const std::string& h5_name, const std::vector<Snapshot>& snaps);

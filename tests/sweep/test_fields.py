@@ -46,6 +46,13 @@ with h5py.File(h5, "r") as f:
     labels = [f["snapshots"][s].attrs["label"].decode() for s in snaps]
     assert labels[-1] == "end" and labels[0] == "strain_0.001", labels
     assert f["snapshots/0003/damage"][:].max() > 0  # the sample broke by the end
+    profiles = sorted(f["profiles"])
+    assert profiles, "no probe profile"
+    peak = f["profiles"][profiles[-1]]
+    assert peak.attrs["label"].decode() == "peak"
+    m = peak["x"].shape[0]
+    assert m > 2 and peak["pore_pressure"].shape == (m,) and peak["sigma_mean"].shape == (m,)
+    assert peak["sigma_mean"][:].mean() < 0  # compressed at the peak
     root = ET.parse(h5[:-3] + ".xmf").getroot()
     coll = root.find("Domain/Grid")
     assert coll.get("CollectionType") == "Temporal"
