@@ -131,6 +131,9 @@ std::vector<ParamSpec> build() {
   v.push_back(nonneg("output.profile_every_strain", "-",
                      "write probe profiles every this much axial strain (0: at the peak only)"));
   v.back().identity = false;
+  v.push_back(nonneg("output.profile_every_time", "s",
+                     "write probe profiles every this much simulated time (0: none)"));
+  v.back().identity = false;
   v.push_back(positive("output.max_wall_s", "s", "give up after this wall time (status timeout)"));
   v.back().identity = false;
   return v;

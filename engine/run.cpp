@@ -131,6 +131,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   at_peak.label = "peak";
   const double profile_every = scene.limits.profile_every_strain;
   double next_profile = profile_every;
+  const double profile_dt = scene.limits.profile_every_time;
+  double next_profile_time = profile_dt;
 
   auto record = [&](double strain, double stress) {
     const auto& en = sim.energy();
@@ -162,6 +164,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       take_profile(sim, p);
       profiles.push_back(std::move(p));
       next_profile += profile_every;
+    }
+    if (profile_dt > 0 && sim.time() >= next_profile_time) {
+      ProbeProfile p;
+      p.label = fmt::format("time_{:.6g}", next_profile_time);
+      p.strain = strain;
+      p.stress = stress;
+      take_profile(sim, p);
+      profiles.push_back(std::move(p));
+      next_profile_time += profile_dt;
     }
     if (std::isnan(first_failure) && sim.broken_pairs() > 0) {
       first_failure = stress;

@@ -205,6 +205,7 @@ Scene resolve_scene(const ParamSet& given) {
   s.limits.max_steps = g.integer("run.max_steps", 50'000'000);
   s.limits.max_time_s = g.real("run.max_time", 0);
   s.limits.profile_every_strain = g.real("output.profile_every_strain", 0);
+  s.limits.profile_every_time = g.real("output.profile_every_time", 0);
   s.limits.series_every = g.integer("output.series_every", 0);
   s.limits.max_wall_s = g.real("output.max_wall_s", 0);
   if (!given.has("output.max_wall_s")) s.resolved.erase("output.max_wall_s");

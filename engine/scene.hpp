@@ -60,6 +60,7 @@ struct RunLimits {
   std::int64_t max_steps = 50'000'000;
   double max_time_s = 0;          // 0: none
   double profile_every_strain = 0;  // probe profiles every this much strain (0: at the peak only)
+  double profile_every_time = 0;    // and every this much simulated time (0: none)
   double max_wall_s = 0;        // 0: none
   std::int64_t series_every = 0;  // 0: about 2000 rows
 };

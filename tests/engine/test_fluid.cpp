@@ -24,6 +24,12 @@ Scene wet(std::initializer_list<std::string> extra) {
   return resolve_scene(p);
 }
 
+// The element law of the base material in plane strain (K_eff = K, beta_eff = 1).
+law::PoreFluidElement base_law(const Material& m, bool biot_rule) {
+  return {m.bulk_modulus_Pa, m.grain_bulk_modulus_Pa, m.shear_modulus_Pa, m.lame_lambda_Pa,
+          m.biot_a, m.bulk_modulus_Pa, 1.0, 2.2e9, 1000, 0.1e6, biot_rule, false};
+}
+
 double strength(const Scene& s) {
   const RunResult r = run_scene(s);
   EXPECT_EQ(r.status, "ok") << r.message;
@@ -38,9 +44,7 @@ TEST(PoreFluidLaw, UndrainedPressureOfTheStressRule) {
   // equation of state rho = m/V_pore adds the second-order term dV/V = 5e-6 here.
   Material m;
   m.derive();
-  law::PoreFluidElement pf{m.bulk_modulus_Pa, m.grain_bulk_modulus_Pa, m.shear_modulus_Pa,
-                           m.lame_lambda_Pa, m.biot_a, m.bulk_modulus_Pa, 1.0, 2.2e9, 1000, 0.1e6,
-                           false, false};
+  const auto pf = base_law(m, false);
   // choose tr2 so that d sigma_mean = -1 MPa / 3 after the feedback (plane strain closure here)
   const double V = 1.0, phi = 0.1, m0 = 1000 * phi * V;
   const double g = 2.2e9 * m.biot_a * m.biot_a / (phi * m.bulk_modulus_Pa);
@@ -58,9 +62,7 @@ TEST(PoreFluidLaw, BiotRuleGivesTheBiotModulus) {
   // (verification.md sec. 4: M = 16.43 GPa). Tolerance 1e-3 (second-order EOS term).
   Material m;
   m.derive();
-  law::PoreFluidElement pf{m.bulk_modulus_Pa, m.grain_bulk_modulus_Pa, m.shear_modulus_Pa,
-                           m.lame_lambda_Pa, m.biot_a, m.bulk_modulus_Pa, 1.0, 2.2e9, 1000, 0.1e6,
-                           true, false};
+  const auto pf = base_law(m, true);
   const double M = 1 / (0.1 / 2.2e9 + (m.biot_a - 0.1) / m.grain_bulk_modulus_Pa);
   EXPECT_NEAR(M / 16.43e9, 1.0, 1e-3);
   const double theta = -1e-5;
