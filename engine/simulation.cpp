@@ -63,7 +63,7 @@ void Simulation::setup(Lattice lattice) {
   e_.y = lattice_.y;
   for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.fx, &e_.fy, &e_.torque, &e_.a_xx,
                   &e_.a_xy, &e_.a_yx, &e_.a_yy, &e_.b_xx, &e_.b_xy, &e_.b_yy, &e_.dsigma_mean,
-                  &e_.sxx, &e_.syy, &e_.sxy, &e_.platen_fx, &e_.platen_fy})
+                  &e_.sxx, &e_.syy, &e_.sxy, &e_.platen_fx, &e_.platen_fy, &e_.dp_stress})
     *c = zeros(N);
   if (stages_.plane_strain) e_.szz = zeros(N);
   e_.mass.assign(N, materials_[0].density_kg_m3 * volume);

@@ -291,10 +291,22 @@ void Simulation::fracture() {
   const bool strain = stages_.plane_strain, fluid = stages_.fluid;
   const double b = materials_[0].pore_pressure_factor;
   const double P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
-  const std::size_t P = p_.size();
+  // sigma_DP is convex in (stress, P), so a pair's value on the mean of its two elements' states
+  // is at most the larger of the elements' own values: pairs of two elements below the pair's
+  // strength cannot break and are skipped after one comparison (one material: one lambda)
+  assert(materials_.size() == 1);
+  const law::DruckerPrager element_dp{materials_[0].strength_ratio};
+  const std::size_t N = e_.size(), P = p_.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], strain ? e_.szz[i] : 0.0,
+                                               e_.sxy[i]);
+    const double bP = fluid ? b * (e_.pore_pressure[i] - P0) : 0.0;
+    e_.dp_stress[i] = element_dp.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
+  }
   for (std::size_t k = 0; k < P; ++k) {
     if (!p_.linked[k] || !p_.breakable[k]) continue;
     const auto i = p_.i[k], j = p_.j[k];
+    if (std::max(e_.dp_stress[i], e_.dp_stress[j]) < (1 - 1e-12) * p_.strength[k]) continue;
     const double szz = strain ? 0.5 * (e_.szz[i] + e_.szz[j]) : 0.0;
     const auto inv = law::StressInvariants::of(0.5 * (e_.sxx[i] + e_.sxx[j]),
                                                0.5 * (e_.syy[i] + e_.syy[j]), szz,

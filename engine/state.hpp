@@ -24,6 +24,8 @@ struct Elements {
   std::vector<double> dsigma_mean;
   // Love mean stress (tension positive) and the out-of-plane stress (plane strain only)
   std::vector<double> sxx, syy, sxy, szz;
+  // Drucker-Prager equivalent stress of the element (Pa), a bound for its pairs' check
+  std::vector<double> dp_stress;
   // platen reaction on platen-row elements (N), entering their Love stress
   std::vector<double> platen_fx, platen_fy;
   // plasticity (only with a plastic material): accumulated plastic shear and volume strain,
