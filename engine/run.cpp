@@ -190,6 +190,17 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       message = fmt::format("non-finite state at step {} (t = {:.4g} s)", n, sim.time());
       break;
     }
+    // Runaway energy: the kinetic energy cannot exceed the work the loading put in (fracture only
+    // releases stored energy); 1.5x leaves room for the energy ledger's discretisation.
+    if (n % 64 == 0) {
+      const double ke = sim.kinetic_energy(), input = std::abs(sim.energy().external_work);
+      if (ke > 1.5 * input + 1e-6) {
+        status = "unstable";
+        message = fmt::format("runaway energy at step {} (t = {:.4g} s): kinetic {:.3g} J > 1.5 x "
+                              "the loading's work {:.3g} J", n, sim.time(), ke, input);
+        break;
+      }
+    }
     if (sim.broken_pairs() > 0 && stress < scene.limits.stop_drop_fraction * peak) {
       status = "ok";
       message = fmt::format("stress fell below {} of its peak", scene.limits.stop_drop_fraction);

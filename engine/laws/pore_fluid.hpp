@@ -52,11 +52,22 @@ struct PoreFluidElement {
   //   K_fl m/(rho0 (A + B x)) = c2 + x,  c2 = P_applied - P0 + K_fl
   // is the quadratic B x^2 + (A + B c2) x + (A c2 - K_fl m/rho0) = 0, whose root that stays finite
   // as B -> 0 is x = c/q, q = -(b + sign(b) sqrt(b^2 - 4 B c))/2 (no cancellation).
+  // Pore-volume change per unit pressure change at fixed strain, B = dV_pore/dP. With the "stress"
+  // rule the fixed-strain gain g = -K_fl m B/(rho0 V_pore^2) grows as the pores close
+  // (g ~ 1/phi); at g >= 1 the element's undrained stiffness K_eff/(1 - g) turns negative and the
+  // element generates energy (model.md 6.1). B is capped so that g <= kMaxGain: an element whose
+  // pores were crushed to a quarter of phi0 after failure stays stable.
+  static constexpr double kMaxGain = 0.9;
+  double dv_dP(double mass, double v_pore, double volume, double phi) const {
+    const double B = dv_pore(volume, phi, 0.0, 1.0);
+    const double g = -K_fl_Pa * mass * B / (rho0 * v_pore * v_pore);
+    return g > kMaxGain ? B * kMaxGain / g : B;
+  }
   Update solve(double mass, double v_pore, double volume, double phi, double tr2,
                double P_applied) const {
     const double vmin = v_pore_min(volume);
     const double A = v_pore + dv_pore(volume, phi, tr2, 0.0);
-    const double B = dv_pore(volume, phi, 0.0, 1.0);
+    const double B = dv_dP(mass, v_pore, volume, phi);
     const double c2 = P_applied - P0_Pa + K_fl_Pa;
     const double b = A + B * c2, c = A * c2 - K_fl_Pa * mass / rho0;
     const double disc = b * b - 4 * B * c;
@@ -80,7 +91,7 @@ struct PoreFluidElement {
   // Fixed-strain storage ds = d m / d P (kg/Pa): how much mass a pressure rise takes up, feedback
   // included (rule "stress": (1 - g) rho V_pore / K_fl).
   double storage(double mass, double v_pore, double volume, double phi) const {
-    const double dvp = dv_pore(volume, phi, 0.0, 1.0);
+    const double dvp = dv_dP(mass, v_pore, volume, phi);
     // dP = K_fl/(rho0 vp) dm - K_fl m/(rho0 vp^2) dvp dP  ->  dm/dP = (rho0 vp/K_fl)(1 + K_fl m dvp/(rho0 vp^2))
     const double s = rho0 * v_pore / K_fl_Pa * (1 + K_fl_Pa * mass * dvp / (rho0 * v_pore * v_pore));
     return std::max(s, 0.05 * rho0 * v_pore / K_fl_Pa);  // gain capped at 0.95
