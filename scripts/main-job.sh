@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: builds the project and runs the quick Fig. 1 study end to end.
-#   1. hca sweep studies/fig1-quick.toml --jobs 2   (33 runs: 3 strain rates x 11 values of A_fluid)
+#   1. hca sweep studies/fig1-quick.toml --jobs 2   (36 runs: 3 strain rates x 12 values of A_fluid)
 #   2. hca fit  ... --law logistic                   (eq. 13 on the peak strength and on the first-failure
 #                                                      stress against a_fluid_Pa; JSON + a row of the
 #                                                      store's `fits` table each)
