@@ -35,8 +35,9 @@ struct Args {
     std::vector<std::string> hlines;
 };
 
-// "fit-<law>", plus "-<y>" and "-vs-<x>" where they are not the law's defaults: the name of a study's fit
-// JSON and plot (CliHooks::output_prefix, record_fit's selection "name").
+// "fit-<law>", plus "-<y>" and "-vs-<x>" where they are not the law's defaults, and "-fixed-<names>"
+// when parameters are fixed (so such a fit does not overwrite the free one): the name of a study's
+// fit JSON and plot (CliHooks::output_prefix, record_fit's selection "name").
 std::string fit_name(const Args& a) {
     std::string dx = "a_fluid_Pa", dy = "strength_Pa";
     if (a.law != "collapse") {
@@ -49,6 +50,10 @@ std::string fit_name(const Args& a) {
     std::string n = "fit-" + a.law;
     if (!a.y.empty() && a.y != dy) n += "-" + a.y;
     if (!a.x.empty() && a.x != dx) n += "-vs-" + a.x;
+    if (!a.fix.empty()) {
+        n += "-fixed";
+        for (const auto& f : a.fix) n += "-" + parse_fix(f).first;
+    }
     return n;
 }
 
