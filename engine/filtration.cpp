@@ -124,8 +124,7 @@ void Simulation::setup_fluid() {
   for (std::size_t i = 0; i < N; ++i) {
     e_.pore_volume[i] = m.porosity * e_.volume[i];
     if (e_.reservoir[i]) e_.pore_pressure[i] = e_.pressure_applied[i] = f.boundary_pressure_Pa;
-    e_.fluid_mass[i] = pf.rho0 * e_.pore_volume[i] *
-                       (1 + (e_.pore_pressure[i] - pf.P0_Pa) / pf.K_fl_Pa);
+    e_.fluid_mass[i] = pf.mass_at(e_.pore_pressure[i], e_.pore_volume[i]);
     e_.storage[i] = pf.storage(e_.fluid_mass[i], e_.pore_volume[i], e_.volume[i], m.porosity);
   }
   if (!stages_.filtration) return;
@@ -309,7 +308,7 @@ void Simulation::hold_reservoirs() {
   const auto pf = pore_fluid_law();
   const double Pb = scene_.fluid->boundary_pressure_Pa;
   for (const auto i : reservoir_elements_) {
-    const double m = pf.rho0 * e_.pore_volume[i] * (1 + (Pb - pf.P0_Pa) / pf.K_fl_Pa);
+    const double m = pf.mass_at(Pb, e_.pore_volume[i]);
     fluid_.reservoir_inflow_kg += m - e_.fluid_mass[i];
     e_.fluid_mass[i] = m;
     e_.pore_pressure[i] = Pb;

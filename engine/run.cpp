@@ -156,22 +156,20 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     if (fluid)
       peak_centre_pressure =
           std::max(peak_centre_pressure, sim.elements().pore_pressure[sim.centre_element()]);
-    if (profile_every > 0 && strain >= next_profile) {
+    auto add_profile = [&](std::string label) {
       ProbeProfile p;
-      p.label = fmt::format("strain_{:.6g}", next_profile);
+      p.label = std::move(label);
       p.strain = strain;
       p.stress = stress;
       take_profile(sim, p);
       profiles.push_back(std::move(p));
+    };
+    if (profile_every > 0 && strain >= next_profile) {
+      add_profile(fmt::format("strain_{:.6g}", next_profile));
       next_profile += profile_every;
     }
     if (profile_dt > 0 && sim.time() >= next_profile_time) {
-      ProbeProfile p;
-      p.label = fmt::format("time_{:.6g}", next_profile_time);
-      p.strain = strain;
-      p.stress = stress;
-      take_profile(sim, p);
-      profiles.push_back(std::move(p));
+      add_profile(fmt::format("time_{:.6g}", next_profile_time));
       next_profile_time += profile_dt;
     }
     if (std::isnan(first_failure) && sim.broken_pairs() > 0) {

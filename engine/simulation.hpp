@@ -121,6 +121,7 @@ class Simulation {
   void filtration_implicit();
   void hold_reservoirs();
   double explicit_bound() const;
+  double pair_biot_pressure(std::uint32_t i, std::uint32_t j) const;
 
   Scene scene_;
   Lattice lattice_;

@@ -34,9 +34,10 @@ void Simulation::kick_drift() {
   for (std::size_t i = 0; i < N; ++i) {
     double fx = e_.fx[i], fy = e_.fy[i], tq = e_.torque[i];
     if (alpha > 0) {  // Cundall local damping: F -= alpha |F| sign(v)
-      fx -= alpha * std::abs(fx) * (e_.vx[i] > 0 ? 1.0 : (e_.vx[i] < 0 ? -1.0 : 0.0));
-      fy -= alpha * std::abs(fy) * (e_.vy[i] > 0 ? 1.0 : (e_.vy[i] < 0 ? -1.0 : 0.0));
-      tq -= alpha * std::abs(tq) * (e_.omega[i] > 0 ? 1.0 : (e_.omega[i] < 0 ? -1.0 : 0.0));
+      auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
+      fx -= alpha * std::abs(fx) * sign(e_.vx[i]);
+      fy -= alpha * std::abs(fy) * sign(e_.vy[i]);
+      tq -= alpha * std::abs(tq) * sign(e_.omega[i]);
     }
     const double m = e_.mass[i];
     const double vy_old = e_.vy[i];
@@ -154,8 +155,7 @@ void Simulation::element_strain_impl() {
       double dP = 0;
       if (e_.reservoir[i]) {  // held at the reservoir pressure: its mass follows
         e_.pore_volume[i] += pf.dv_pore(V, phi, tr2, 0.0);
-        const double m_held = pf.rho0 * e_.pore_volume[i] *
-                              (1 + (e_.pressure_applied[i] - pf.P0_Pa) / pf.K_fl_Pa);
+        const double m_held = pf.mass_at(e_.pressure_applied[i], e_.pore_volume[i]);
         fluid_.reservoir_inflow_kg += m_held - e_.fluid_mass[i];
         e_.fluid_mass[i] = m_held;
       } else {
@@ -195,10 +195,15 @@ template void Simulation::element_strain_impl<false, false>();
 // Many-body pair law (laws/pair_elastic.hpp); unlinked pairs keep compression only, with Coulomb
 // friction; the pair's share of the Love average q S (sigma n n + tau n t) / V goes to both
 // elements (equal q, so the same share).
+// a (P - P0) of a pair's mean pore pressure: the Biot part of its normal stress (0 when dry)
+double Simulation::pair_biot_pressure(std::uint32_t i, std::uint32_t j) const {
+  if (!stages_.fluid) return 0.0;
+  return materials_[0].biot_a *
+         (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - scene_.fluid->initial_pressure_Pa);
+}
+
 void Simulation::pair_stress() {
   const std::size_t P = p_.size();
-  const bool fluid = stages_.fluid;
-  const double a = materials_[0].biot_a, P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
   double work = 0;
   for (std::size_t k = 0; k < P; ++k) {
     const auto i = p_.i[k], j = p_.j[k];
@@ -208,7 +213,7 @@ void Simulation::pair_stress() {
                p_.mb_j[k] * e_.dsigma_mean[j];  // drives D_i, D_j of element_strain
     double t = t0 + p_.stiffness[k] * dl_r;
     if (!p_.linked[k]) {
-      const double aP = fluid ? a * (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0) : 0.0;
+      const double aP = pair_biot_pressure(i, j);
       law::CoulombContact{p_.friction[k]}.limit(s, t, aP);
       p_.contact[k] = (s + aP < 0) ? 1 : 0;
     }
@@ -318,9 +323,7 @@ void Simulation::fracture() {
     if (dp >= p_.strength[k]) {
       p_.linked[k] = 0;
       ++broken_;
-      const double aP = fluid ? materials_[0].biot_a *
-                                    (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0)
-                              : 0.0;
+      const double aP = pair_biot_pressure(i, j);
       law::CoulombContact{p_.friction[k]}.limit(p_.sigma[k], p_.tau[k], aP);
       p_.contact[k] = (p_.sigma[k] + aP < 0) ? 1 : 0;
     }

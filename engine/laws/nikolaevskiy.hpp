@@ -9,8 +9,7 @@
 //     d theta_p = Lambda d gamma_p (dilation)
 //     M = tau_fin / tau_tr: deviatoric parts scale by M about the mean stress
 //   plane stress (sigma_zz = 0 kept; no dilatancy): the in-plane stress scales by M as a whole,
-//     M = Y / (beta (sigma_mean + b P)/... ) solved from f(M sigma) = 0:
-//     M = (Y - beta b P) / (beta sigma_mean_tr + tau_tr)
+//     f(M sigma) = 0  ->  M = (Y - beta b P) / (beta sigma_mean_tr + tau_tr)
 namespace hca::law {
 
 struct ReturnResult {

@@ -12,8 +12,8 @@
 //       (plane stress)
 //   pair drive (3.2, true moduli):   D = c d sigma_mean - (2G/(3K)) a dP   (dry: c d sigma_mean)
 //
-// The update solves  P(m, V_pore(dP)) - P_applied - dP = 0  for dP by Newton's method (the
-// equation of state is mildly nonlinear in V_pore); the fixed-strain gain
+// The update solves  P(m, V_pore(dP)) - P_applied - dP = 0  for dP exactly (V_pore is linear in
+// dP, so it is a quadratic; see solve()); the fixed-strain gain
 //   g = K_fl a^2 beta_eff / (phi K)        (rule "stress")
 // amplifies flow-induced pressure changes by 1/(1 - g) and must stay below 1 (model.md 6.1, 11.13).
 #include <cmath>
@@ -28,6 +28,10 @@ struct PoreFluidElement {
 
   double pressure(double mass, double v_pore) const {
     return P0_Pa + K_fl_Pa * (mass / (rho0 * v_pore) - 1);
+  }
+  // The inverse: the fluid mass that fills v_pore at pressure P.
+  double mass_at(double P, double v_pore) const {
+    return rho0 * v_pore * (1 + (P - P0_Pa) / K_fl_Pa);
   }
   // Pore-volume change for a pressure change dP at strain increment tr2 (plastic part excluded).
   double dv_pore(double volume, double phi, double tr2, double dP) const {
