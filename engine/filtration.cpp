@@ -54,6 +54,7 @@ void Simulation::setup_fluid() {
   e_.boundary_conductance.assign(N, 0.0);
   e_.storage.assign(N, 0.0);
   e_.fluid_dm.assign(N, 0.0);
+  e_.density.assign(N, 0.0);
   e_.reservoir.assign(N, 0);
   e_.floored.assign(N, 0);
 
@@ -218,10 +219,10 @@ void Simulation::filtration_explicit(int n) {
   const std::size_t N = e_.size(), P = p_.size();
   double inflow = 0;
   for (int s = 0; s < n; ++s) {
+    for (std::size_t i = 0; i < N; ++i) e_.density[i] = e_.fluid_mass[i] / e_.pore_volume[i];
     for (std::size_t q = 0; q < P; ++q) {
       const auto i = p_.i[q], j = p_.j[q];
-      const double rho = 0.5 * (e_.fluid_mass[i] / e_.pore_volume[i] +
-                                e_.fluid_mass[j] / e_.pore_volume[j]);
+      const double rho = 0.5 * (e_.density[i] + e_.density[j]);
       const double dm = h * rho * p_.conductance[q] * (e_.pore_pressure[j] - e_.pore_pressure[i]);
       e_.fluid_mass[i] += dm;
       e_.fluid_mass[j] -= dm;
@@ -229,8 +230,7 @@ void Simulation::filtration_explicit(int n) {
       e_.fluid_dm[j] -= dm;
     }
     for (const auto i : boundary_elements_) {
-      const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
-      const double dm = h * rho * e_.boundary_conductance[i] * (Pb - e_.pore_pressure[i]);
+      const double dm = h * e_.density[i] * e_.boundary_conductance[i] * (Pb - e_.pore_pressure[i]);
       e_.fluid_mass[i] += dm;
       e_.fluid_dm[i] += dm;
       inflow += dm;
@@ -250,8 +250,9 @@ void Simulation::filtration_implicit() {
   auto& im = *implicit_;
   const std::size_t N = e_.size(), P = p_.size();
   const double dt = dt_, Pb = scene_.fluid->boundary_pressure_Pa;
+  for (std::size_t i = 0; i < N; ++i) e_.density[i] = e_.fluid_mass[i] / e_.pore_volume[i];
   for (std::size_t i = 0; i < N; ++i) {
-    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    const double rho = e_.density[i];
     if (e_.reservoir[i]) {
       *im.diag[i] = 1;
       im.rhs[int(i)] = e_.pore_pressure[i];
@@ -263,8 +264,7 @@ void Simulation::filtration_implicit() {
   }
   for (std::size_t q = 0; q < P; ++q) {
     const auto i = p_.i[q], j = p_.j[q];
-    const double rho = 0.5 * (e_.fluid_mass[i] / e_.pore_volume[i] +
-                              e_.fluid_mass[j] / e_.pore_volume[j]);
+    const double rho = 0.5 * (e_.density[i] + e_.density[j]);
     const double w = dt * rho * p_.conductance[q];
     const bool ri = e_.reservoir[i], rj = e_.reservoir[j];
     *im.off_ij[q] = (ri || rj) ? 0.0 : -w;
@@ -286,15 +286,13 @@ void Simulation::filtration_implicit() {
   double inflow = 0;
   for (std::size_t q = 0; q < P; ++q) {
     const auto i = p_.i[q], j = p_.j[q];
-    const double rho = 0.5 * (e_.fluid_mass[i] / e_.pore_volume[i] +
-                              e_.fluid_mass[j] / e_.pore_volume[j]);
+    const double rho = 0.5 * (e_.density[i] + e_.density[j]);  // the densities of the step start
     const double dm = dt * rho * p_.conductance[q] * (im.x[int(j)] - im.x[int(i)]);
     e_.fluid_mass[i] += dm;
     e_.fluid_mass[j] -= dm;
   }
   for (const auto i : boundary_elements_) {
-    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
-    const double dm = dt * rho * e_.boundary_conductance[i] * (Pb - im.x[int(i)]);
+    const double dm = dt * e_.density[i] * e_.boundary_conductance[i] * (Pb - im.x[int(i)]);
     e_.fluid_mass[i] += dm;
     inflow += dm;
   }

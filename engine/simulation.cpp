@@ -61,8 +61,9 @@ void Simulation::setup(Lattice lattice) {
   auto zeros = [](std::size_t n) { return std::vector<double>(n, 0.0); };
   e_.x = lattice_.x;
   e_.y = lattice_.y;
-  for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.fx, &e_.fy, &e_.torque, &e_.a_xx,
-                  &e_.a_xy, &e_.a_yx, &e_.a_yy, &e_.b_xx, &e_.b_xy, &e_.b_yy, &e_.dsigma_mean,
+  e_.lsq.assign(N, LeastSquaresSums{});
+  e_.force.assign(N, ForceSums{});
+  for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.dsigma_mean,
                   &e_.sxx, &e_.syy, &e_.sxy, &e_.platen_fx, &e_.platen_fy, &e_.dp_stress})
     *c = zeros(N);
   if (stages_.plane_strain) e_.szz = zeros(N);

@@ -32,7 +32,7 @@ void Simulation::kick_drift() {
 
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {
-    double fx = e_.fx[i], fy = e_.fy[i], tq = e_.torque[i];
+    double fx = e_.force[i].fx, fy = e_.force[i].fy, tq = e_.force[i].torque;
     if (alpha > 0) {  // Cundall local damping: F -= alpha |F| sign(v)
       auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
       fx -= alpha * std::abs(fx) * sign(e_.vx[i]);
@@ -75,9 +75,8 @@ void Simulation::kick_drift() {
     e_.x[i] += e_.vx[i] * dt;
     e_.y[i] += e_.vy[i] * dt;
     e_.theta[i] += e_.omega[i] * dt;
-    e_.fx[i] = e_.fy[i] = e_.torque[i] = 0;
-    e_.a_xx[i] = e_.a_xy[i] = e_.a_yx[i] = e_.a_yy[i] = 0;
-    e_.b_xx[i] = e_.b_xy[i] = e_.b_yy[i] = 0;
+    e_.force[i] = ForceSums{};
+    e_.lsq[i] = LeastSquaresSums{};
   }
   if (presc_top) {
     top_reaction_ = top_sum;
@@ -114,13 +113,14 @@ void Simulation::pair_increments() {
     const double axx = dux * rx, axy = dux * ry, ayx = duy * rx, ayy = duy * ry;
     const double bxx = rx * rx, bxy = rx * ry, byy = ry * ry;
     for (const auto e : {i, j}) {
-      e_.a_xx[e] += axx;
-      e_.a_xy[e] += axy;
-      e_.a_yx[e] += ayx;
-      e_.a_yy[e] += ayy;
-      e_.b_xx[e] += bxx;
-      e_.b_xy[e] += bxy;
-      e_.b_yy[e] += byy;
+      auto& l = e_.lsq[e];
+      l.a_xx += axx;
+      l.a_xy += axy;
+      l.a_yx += ayx;
+      l.a_yy += ayy;
+      l.b_xx += bxx;
+      l.b_xy += bxy;
+      l.b_yy += byy;
     }
   }
 }
@@ -140,12 +140,13 @@ void Simulation::element_strain_impl() {
   if constexpr (Fluid) pf = pore_fluid_law();
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {
-    const double bxx = e_.b_xx[i], bxy = e_.b_xy[i], byy = e_.b_yy[i];
+    const auto& l = e_.lsq[i];
+    const double bxx = l.b_xx, bxy = l.b_xy, byy = l.b_yy;
     const double det = bxx * byy - bxy * bxy;
     double tr2 = 0;
     if (det > 0.05 * (bxx + byy) * (bxx + byy)) {  // well posed: not (nearly) collinear pairs
       // (A B^-1)_xx + (A B^-1)_yy with B^-1 = [byy -bxy; -bxy bxx] / det
-      tr2 = (e_.a_xx[i] * byy - e_.a_xy[i] * bxy - e_.a_yx[i] * bxy + e_.a_yy[i] * bxx) / det;
+      tr2 = (l.a_xx * byy - l.a_xy * bxy - l.a_yx * bxy + l.a_yy * bxx) / det;
     }
     double dm = PlaneStrain ? strain_closure.d_mean(tr2) : stress_closure.d_mean(tr2);
     double drive = c * dm;
@@ -159,8 +160,10 @@ void Simulation::element_strain_impl() {
         fluid_.reservoir_inflow_kg += m_held - e_.fluid_mass[i];
         e_.fluid_mass[i] = m_held;
       } else {
+        const double B = pf.dv_dP(e_.fluid_mass[i], e_.pore_volume[i], V, phi);
         const auto u = pf.solve(e_.fluid_mass[i], e_.pore_volume[i], V, phi, tr2,
-                                e_.pressure_applied[i]);
+                                e_.pressure_applied[i], B);
+        e_.storage[i] = pf.storage_with(e_.fluid_mass[i], u.v_pore, B);
         dP = u.dP;
         e_.pore_volume[i] = u.v_pore;
         e_.floored[i] = std::uint8_t(u.floored);
@@ -174,7 +177,6 @@ void Simulation::element_strain_impl() {
       e_.dpressure[i] = dP;
       e_.pressure_applied[i] += dP;
       e_.pore_pressure[i] = e_.pressure_applied[i];
-      e_.storage[i] = pf.storage(e_.fluid_mass[i], e_.pore_volume[i], V, phi);
       dm = pf.d_mean(tr2, dP);
       drive = pf.drive(c, dm, dP);
     }
@@ -340,7 +342,8 @@ void Simulation::pair_forces() {
     const auto i = p_.i[k], j = p_.j[k];
     const double dx = e_.x[j] + p_.shift_x[k] - e_.x[i], dy = e_.y[j] - e_.y[i];
     const double r = std::sqrt(dx * dx + dy * dy);
-    const double nx = dx / r, ny = dy / r;
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;
     p_.nx[k] = nx;
     p_.ny[k] = ny;
     p_.r[k] = r;
@@ -356,13 +359,15 @@ void Simulation::pair_forces() {
       dissipated += c * (vn * vn + vt * vt);
     }
     const double fx = fn * nx - ft * ny, fy = fn * ny + ft * nx;
-    e_.fx[i] += fx;
-    e_.fy[i] += fy;
-    e_.fx[j] -= fx;
-    e_.fy[j] -= fy;
     const double tq = 0.5 * r * ft;
-    e_.torque[i] += tq;
-    e_.torque[j] += tq;
+    auto& fi = e_.force[i];
+    auto& fj = e_.force[j];
+    fi.fx += fx;
+    fi.fy += fy;
+    fi.torque += tq;
+    fj.fx -= fx;
+    fj.fy -= fy;
+    fj.torque += tq;
   }
   energy_.damping_work += dissipated * dt_;
 }

@@ -9,17 +9,27 @@ namespace hca {
 // Role of an element with respect to the loading boundary.
 enum class Role : std::uint8_t { interior = 0, bottom_platen = 1, top_platen = 2 };
 
+struct LeastSquaresSums {
+  double a_xx, a_xy, a_yx, a_yy, b_xx, b_xy, b_yy, unused;
+};
+
+struct ForceSums {
+  double fx, fy, torque, unused;
+};
+
 struct Elements {
   // kinematics (leapfrog: velocities live at half steps)
   std::vector<double> x, y, vx, vy, theta, omega;  // m, m/s, rad, rad/s
-  // force accumulators of the current step
-  std::vector<double> fx, fy, torque;              // N, N·m (per unit thickness)
+  // force accumulators of the current step, N and N·m per unit thickness (packed like lsq: every
+  // pair of the element adds to them)
+  std::vector<ForceSums> force;
   // inertia and geometry (fixed)
   std::vector<double> mass, inertia, volume;       // kg, kg·m², m³ (cell area × 1 m)
   std::vector<std::uint8_t> role;                  // Role
   std::vector<std::uint16_t> material;             // index into Simulation::materials
-  // least-squares sums of the step: A = Σ Δu⊗r (xx, xy, yx, yy), B = Σ r⊗r (xx, xy, yy)
-  std::vector<double> a_xx, a_xy, a_yx, a_yy, b_xx, b_xy, b_yy;
+  // least-squares sums of the step, A = Σ Δu⊗r and B = Σ r⊗r, one cache line per element (a
+  // scratch column written by every pair of the element: packing it halves the step's cost)
+  std::vector<LeastSquaresSums> lsq;
   // many-body drive of this step: D = c d sigma_mean - (2G/3K) a dP (Pa), laws/pore_fluid.hpp
   std::vector<double> dsigma_mean;
   // Love mean stress (tension positive) and the out-of-plane stress (plane strain only)
@@ -36,7 +46,7 @@ struct Elements {
   // applied to the stresses (Pa), boundary conductance to the reservoir (m²/(Pa s)), fixed-strain
   // storage dm/dP (kg/Pa), reservoir flag (held at the boundary pressure), and a floor flag
   std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied, dpressure;
-  std::vector<double> boundary_conductance, storage, fluid_dm;
+  std::vector<double> boundary_conductance, storage, fluid_dm, density;
   std::vector<double> permeability;  // k of the element (m²); pairs use the harmonic mean
   std::vector<std::uint8_t> reservoir, floored;
 

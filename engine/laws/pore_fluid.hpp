@@ -69,9 +69,13 @@ struct PoreFluidElement {
   }
   Update solve(double mass, double v_pore, double volume, double phi, double tr2,
                double P_applied) const {
+    return solve(mass, v_pore, volume, phi, tr2, P_applied, dv_dP(mass, v_pore, volume, phi));
+  }
+  // The same with B = dv_dP(...) given (the element stage computes it once per step).
+  Update solve(double mass, double v_pore, double volume, double phi, double tr2,
+               double P_applied, double B) const {
     const double vmin = v_pore_min(volume);
     const double A = v_pore + dv_pore(volume, phi, tr2, 0.0);
-    const double B = dv_dP(mass, v_pore, volume, phi);
     const double c2 = P_applied - P0_Pa + K_fl_Pa;
     const double b = A + B * c2, c = A * c2 - K_fl_Pa * mass / rho0;
     const double disc = b * b - 4 * B * c;
@@ -95,10 +99,12 @@ struct PoreFluidElement {
   // Fixed-strain storage ds = d m / d P (kg/Pa): how much mass a pressure rise takes up, feedback
   // included (rule "stress": (1 - g) rho V_pore / K_fl).
   double storage(double mass, double v_pore, double volume, double phi) const {
-    const double dvp = dv_dP(mass, v_pore, volume, phi);
-    // dP = K_fl/(rho0 vp) dm - K_fl m/(rho0 vp^2) dvp dP  ->  dm/dP = (rho0 vp/K_fl)(1 + K_fl m dvp/(rho0 vp^2))
-    const double s = rho0 * v_pore / K_fl_Pa * (1 + K_fl_Pa * mass * dvp / (rho0 * v_pore * v_pore));
-    return std::max(s, 0.05 * rho0 * v_pore / K_fl_Pa);  // gain capped at 0.95
+    return storage_with(mass, v_pore, dv_dP(mass, v_pore, volume, phi));
+  }
+  // dP = K_fl/(rho0 vp) dm - K_fl m/(rho0 vp^2) B dP  ->  dm/dP = (rho0 vp/K_fl)(1 + K_fl m B/(rho0 vp^2))
+  double storage_with(double mass, double v_pore, double B) const {
+    const double s = rho0 * v_pore / K_fl_Pa + mass * B / v_pore;
+    return std::max(s, 0.05 * rho0 * v_pore / K_fl_Pa);  // the gain is capped at 0.9 in B anyway
   }
 };
 

@@ -39,11 +39,11 @@ TEST(Conservation, NewtonThirdLawOnEveryPair) {
   const auto& e = sim.elements();
   double fx = 0, fy = 0, mz = 0, fabs_sum = 0, mabs_sum = 0;
   for (std::size_t i = 0; i < e.size(); ++i) {
-    fx += e.fx[i];
-    fy += e.fy[i];
-    const double m = e.x[i] * e.fy[i] - e.y[i] * e.fx[i] + e.torque[i];
+    fx += e.force[i].fx;
+    fy += e.force[i].fy;
+    const double m = e.x[i] * e.force[i].fy - e.y[i] * e.force[i].fx + e.force[i].torque;
     mz += m;
-    fabs_sum += std::hypot(e.fx[i], e.fy[i]);
+    fabs_sum += std::hypot(e.force[i].fx, e.force[i].fy);
     mabs_sum += std::abs(m);
   }
   ASSERT_GT(fabs_sum, 0);

@@ -62,7 +62,7 @@ void patch_test(const std::string& plane, bool periodic) {
     worst_stress = std::max({worst_stress, std::abs(e.sxx[i] - hxx) / scale,
                              std::abs(e.syy[i] - hyy) / scale, std::abs(e.sxy[i] - hxy) / scale});
     if (plane == "strain") worst_stress = std::max(worst_stress, std::abs(e.szz[i] - hzz) / scale);
-    worst_force = std::max(worst_force, std::hypot(e.fx[i], e.fy[i]) / pair_force);
+    worst_force = std::max(worst_force, std::hypot(e.force[i].fx, e.force[i].fy) / pair_force);
   }
   EXPECT_GT(interior, 100);
   EXPECT_LT(worst_stress, 1e-10) << plane << (periodic ? " periodic" : "");
