@@ -54,7 +54,8 @@ ParamSpec boolean(std::string key, std::string doc, bool identity = true) {
   return s;
 }
 
-// The material keys exist under `solid.` (the sample, or the blocks in shear) and `interface.`.
+// The material keys of `solid.` (the sample). The shear scene will register the same keys under
+// `interface.` for its layer (parameters.md).
 void add_material(std::vector<ParamSpec>& v, const std::string& t) {
   v.push_back(positive(t + ".young_modulus", "Pa", "Young's modulus E"));
   v.push_back(positive(t + ".bulk_modulus", "Pa", "true drained bulk modulus K"));

@@ -112,8 +112,8 @@ void ParamSet::set(const std::string& key, ParamValue value, const SourceLoc& wh
     for (const auto& p : param_specs())
       if (p.key.rfind(table + ".", 0) == 0) same += (same.empty() ? "" : ", ") + p.key;
     throw InputError(where, key, to_string(value), "unknown key",
-                     same.empty() ? "tables scene, sample, solid, interface, fluid, loading, "
-                                    "numerics, run, output"
+                     same.empty() ? "keys of the tables scene, sample, solid, fluid, loading, "
+                                    "numerics, run, output (`hca params` lists them)"
                                   : same);
   }
   if (s->type == ParamType::real && std::holds_alternative<std::int64_t>(value))
@@ -146,8 +146,8 @@ void read_scene_table(const toml::table& root, const std::string& file, ParamSet
     const auto* tab = tnode.as_table();
     if (!tab) {
       throw InputError(loc_of(tnode, file), tname, "", "a scene file holds only tables",
-                       "[scene], [sample], [solid], [interface], [fluid], [loading], [numerics], "
-                       "[run], [output]");
+                       "[scene], [sample], [solid], [fluid], [loading], [numerics], [run], "
+                       "[output]");
     }
     into.mark_table(tname);
     for (const auto& [k, node] : *tab) {
@@ -169,7 +169,7 @@ void read_scene_table(const toml::table& root, const std::string& file, ParamSet
         if (p.key.rfind(tname + ".", 0) == 0) known = true;
       if (!known)
         throw InputError(loc_of(tnode, file), "[" + tname + "]", "", "unknown table",
-                         "scene, sample, solid, interface, fluid, loading, numerics, run, output");
+                         "scene, sample, solid, fluid, loading, numerics, run, output");
     }
   }
 }

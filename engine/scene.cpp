@@ -119,10 +119,6 @@ Scene resolve_scene(const ParamSet& given) {
                      "at most 5e7 elements");
   }
   s.solid = read_material(g, "solid");
-  for (const auto& [k, p] : given.values())
-    if (k.rfind("interface.", 0) == 0)
-      throw InputError(p.where, k, to_string(p.value),
-                       "interface.* keys belong to the shear scene", "scene.kind = \"shear\"");
 
   if (given.has_table("fluid")) {
     FluidParams f;
