@@ -63,6 +63,7 @@ void Simulation::setup(Lattice lattice) {
   e_.y = lattice_.y;
   e_.lsq.assign(N, LeastSquaresSums{});
   e_.force.assign(N, ForceSums{});
+  e_.love.assign(N, LoveSums{});
   for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.dsigma_mean,
                   &e_.sxx, &e_.syy, &e_.sxy, &e_.platen_fx, &e_.platen_fy, &e_.dp_stress})
     *c = zeros(N);

@@ -182,7 +182,7 @@ void Simulation::element_strain_impl() {
     }
     e_.dsigma_mean[i] = drive;
     if constexpr (PlaneStrain) e_.szz[i] += drive;  // d sigma_zz = D (eps_zz = 0)
-    e_.sxx[i] = e_.syy[i] = e_.sxy[i] = 0;
+    e_.love[i] = LoveSums{};
   }
   if constexpr (Fluid) {
     fluid_.floored_elements = floored;
@@ -226,12 +226,14 @@ void Simulation::pair_stress() {
     const double cxx = w * (s * nx * nx - t * nx * ny);
     const double cyy = w * (s * ny * ny + t * nx * ny);
     const double cxy = w * (s * nx * ny + 0.5 * t * (nx * nx - ny * ny));
-    e_.sxx[i] += cxx;
-    e_.syy[i] += cyy;
-    e_.sxy[i] += cxy;
-    e_.sxx[j] += cxx;
-    e_.syy[j] += cyy;
-    e_.sxy[j] += cxy;
+    auto& li = e_.love[i];
+    auto& lj = e_.love[j];
+    li.xx += cxx;
+    li.yy += cyy;
+    li.xy += cxy;
+    lj.xx += cxx;
+    lj.yy += cyy;
+    lj.xy += cxy;
   }
   energy_.internal_work += work;
 }
@@ -239,6 +241,12 @@ void Simulation::pair_stress() {
 // Love stress of the platen rows includes the platen reaction acting at the arm sqrt(3) d / 4
 // (model.md 11.4): sigma_ab += arm_a F_b / V, symmetrised.
 void Simulation::love_stress() {
+  const std::size_t N = e_.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    e_.sxx[i] = e_.love[i].xx;
+    e_.syy[i] = e_.love[i].yy;
+    e_.sxy[i] = e_.love[i].xy;
+  }
   if (!stages_.platens) return;
   for (const auto* row : {&top_row_, &bottom_row_}) {
     const double arm = row == &top_row_ ? platen_arm_ : -platen_arm_;
@@ -336,6 +344,7 @@ void Simulation::fracture() {
 // damping on the relative velocity), equal and opposite on i and j, and torques q S tau on both.
 void Simulation::pair_forces() {
   const bool damp = stages_.pair_damping;
+  const double inv_dt = dt_ > 0 ? 1.0 / dt_ : 0.0;
   const std::size_t P = p_.size();
   double dissipated = 0;
   for (std::size_t k = 0; k < P; ++k) {
@@ -344,15 +353,16 @@ void Simulation::pair_forces() {
     const double r = std::sqrt(dx * dx + dy * dy);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;
+    const double r_old = p_.r[k];
     p_.nx[k] = nx;
     p_.ny[k] = ny;
     p_.r[k] = r;
     const double S = p_.area[k];
     double fn = S * p_.sigma[k], ft = S * p_.tau[k];
     if (damp && p_.contact[k]) {
-      const double dvx = e_.vx[j] - e_.vx[i], dvy = e_.vy[j] - e_.vy[i];
-      const double vn = dvx * nx + dvy * ny;
-      const double vt = -dvx * ny + dvy * nx - (e_.omega[i] + e_.omega[j]) * 0.5 * r;
+      // the pair's relative velocity over this step, normal and tangential (rotations included),
+      // is what pair_increments measured: d_r/dt, d_l/dt with the velocities of this step
+      const double vn = p_.dr_r[k] * r_old * inv_dt, vt = p_.dl_r[k] * r_old * inv_dt;
       const double c = p_.damping[k];
       fn += c * vn;
       ft += c * vt;

@@ -17,12 +17,18 @@ struct ForceSums {
   double fx, fy, torque, unused;
 };
 
+struct LoveSums {
+  double xx, yy, xy, unused;
+};
+
 struct Elements {
   // kinematics (leapfrog: velocities live at half steps)
   std::vector<double> x, y, vx, vy, theta, omega;  // m, m/s, rad, rad/s
   // force accumulators of the current step, N and N·m per unit thickness (packed like lsq: every
   // pair of the element adds to them)
   std::vector<ForceSums> force;
+  // the pairs' shares of the Love average of the step, copied into sxx, syy, sxy by love_stress
+  std::vector<LoveSums> love;
   // inertia and geometry (fixed)
   std::vector<double> mass, inertia, volume;       // kg, kg·m², m³ (cell area × 1 m)
   std::vector<std::uint8_t> role;                  // Role
