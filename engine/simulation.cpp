@@ -131,6 +131,17 @@ void Simulation::setup(Lattice lattice) {
       p_.damping[k] = scene_.numerics.damping_ratio * 2 * std::sqrt(kn * m_eff);
     }
   }
+  // uniform pair constants: decided once, read once per loop instead of once per pair
+  if (P > 0) {
+    uniform_ = {p_.stiffness[0], p_.mb_i[0], p_.mb_j[0], p_.love_weight[0], p_.area[0],
+                p_.damping[0]};
+    stages_.uniform_pairs = true;
+    for (std::size_t k = 0; k < P; ++k)
+      if (p_.stiffness[k] != uniform_.stiffness || p_.mb_i[k] != uniform_.mb_i ||
+          p_.mb_j[k] != uniform_.mb_j || p_.love_weight[k] != uniform_.love_weight ||
+          p_.area[k] != uniform_.area || p_.damping[k] != uniform_.damping)
+        stages_.uniform_pairs = false;
+  }
   // plasticity: only elements of plastic materials, only their pairs
   for (std::size_t i = 0; i < N; ++i)
     if (materials_[e_.material[i]].plasticity) plastic_elements_.push_back(std::uint32_t(i));

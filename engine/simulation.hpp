@@ -35,6 +35,8 @@ struct StageList {
   bool fluid = false;         // a [fluid] table: pore pressure coupled to the stresses
   bool filtration = false;    // fluid and k > 0 (k = 0: undrained, no transfer stage)
   bool implicit_filtration = false;
+  bool uniform_pairs = false; // every pair has the same constants (one material, equal sizes):
+                              // the pair loops read them once instead of per pair
   int filtration_substeps = 0;
   std::vector<std::string> names() const;
 };
@@ -114,6 +116,10 @@ class Simulation {
   void setup(Lattice lattice);
   template <bool PlaneStrain, bool Fluid>
   void element_strain_impl();
+  template <bool Uniform>
+  void pair_stress_impl();
+  template <bool Uniform>
+  void pair_forces_impl();
   void setup_fluid();
   law::PoreFluidElement pore_fluid_law() const;
   void filtration_explicit(int substeps);
@@ -142,6 +148,9 @@ class Simulation {
   std::uint32_t centre_ = 0;
   double fluid_dt_bound_ = 0;
   std::vector<double> conductance_sum_;
+  struct PairConstants {
+    double stiffness, mb_i, mb_j, love_weight, area, damping;
+  } uniform_{};  // the constants of every pair when stages_.uniform_pairs
   struct ImplicitFiltration;  // Eigen's sparse solver state (engine/filtration.cpp)
   std::shared_ptr<ImplicitFiltration> implicit_;
 };

@@ -205,15 +205,24 @@ double Simulation::pair_biot_pressure(std::uint32_t i, std::uint32_t j) const {
 }
 
 void Simulation::pair_stress() {
+  if (stages_.uniform_pairs) pair_stress_impl<true>();
+  else pair_stress_impl<false>();
+}
+
+template <bool Uniform>
+void Simulation::pair_stress_impl() {
   const std::size_t P = p_.size();
+  const PairConstants u = uniform_;
   double work = 0;
   for (std::size_t k = 0; k < P; ++k) {
     const auto i = p_.i[k], j = p_.j[k];
+    const double stiffness = Uniform ? u.stiffness : p_.stiffness[k];
+    const double mb_i = Uniform ? u.mb_i : p_.mb_i[k], mb_j = Uniform ? u.mb_j : p_.mb_j[k];
     const double s0 = p_.sigma[k], t0 = p_.tau[k];
     const double dr_r = p_.dr_r[k], dl_r = p_.dl_r[k];
-    double s = s0 + p_.stiffness[k] * dr_r + p_.mb_i[k] * e_.dsigma_mean[i] +
-               p_.mb_j[k] * e_.dsigma_mean[j];  // drives D_i, D_j of element_strain
-    double t = t0 + p_.stiffness[k] * dl_r;
+    double s = s0 + stiffness * dr_r + mb_i * e_.dsigma_mean[i] +
+               mb_j * e_.dsigma_mean[j];  // drives D_i, D_j of element_strain
+    double t = t0 + stiffness * dl_r;
     if (!p_.linked[k]) {
       const double aP = pair_biot_pressure(i, j);
       law::CoulombContact{p_.friction[k]}.limit(s, t, aP);
@@ -221,8 +230,9 @@ void Simulation::pair_stress() {
     }
     p_.sigma[k] = s;
     p_.tau[k] = t;
-    work += p_.area[k] * p_.r[k] * (0.5 * (s0 + s) * dr_r + 0.5 * (t0 + t) * dl_r);
-    const double nx = p_.nx[k], ny = p_.ny[k], w = p_.love_weight[k];
+    const double area = Uniform ? u.area : p_.area[k];
+    work += area * p_.r[k] * (0.5 * (s0 + s) * dr_r + 0.5 * (t0 + t) * dl_r);
+    const double nx = p_.nx[k], ny = p_.ny[k], w = Uniform ? u.love_weight : p_.love_weight[k];
     const double cxx = w * (s * nx * nx - t * nx * ny);
     const double cyy = w * (s * ny * ny + t * nx * ny);
     const double cxy = w * (s * nx * ny + 0.5 * t * (nx * nx - ny * ny));
@@ -343,6 +353,13 @@ void Simulation::fracture() {
 // Geometry at the new positions, then the pair forces F = S (sigma n + tau t) (+ viscous pair
 // damping on the relative velocity), equal and opposite on i and j, and torques q S tau on both.
 void Simulation::pair_forces() {
+  if (stages_.uniform_pairs) pair_forces_impl<true>();
+  else pair_forces_impl<false>();
+}
+
+template <bool Uniform>
+void Simulation::pair_forces_impl() {
+  const PairConstants u = uniform_;
   const bool damp = stages_.pair_damping;
   const double inv_dt = dt_ > 0 ? 1.0 / dt_ : 0.0;
   const std::size_t P = p_.size();
@@ -357,13 +374,13 @@ void Simulation::pair_forces() {
     p_.nx[k] = nx;
     p_.ny[k] = ny;
     p_.r[k] = r;
-    const double S = p_.area[k];
+    const double S = Uniform ? u.area : p_.area[k];
     double fn = S * p_.sigma[k], ft = S * p_.tau[k];
     if (damp && p_.contact[k]) {
       // the pair's relative velocity over this step, normal and tangential (rotations included),
       // is what pair_increments measured: d_r/dt, d_l/dt with the velocities of this step
       const double vn = p_.dr_r[k] * r_old * inv_dt, vt = p_.dl_r[k] * r_old * inv_dt;
-      const double c = p_.damping[k];
+      const double c = Uniform ? u.damping : p_.damping[k];
       fn += c * vn;
       ft += c * vt;
       dissipated += c * (vn * vn + vt * vt);
