@@ -50,7 +50,6 @@ void Simulation::setup_fluid() {
   e_.fluid_mass.resize(N);
   e_.pore_pressure.assign(N, f.initial_pressure_Pa);
   e_.pressure_applied.assign(N, f.initial_pressure_Pa);
-  e_.dpressure.assign(N, 0.0);
   e_.boundary_conductance.assign(N, 0.0);
   e_.storage.assign(N, 0.0);
   e_.fluid_dm.assign(N, 0.0);

@@ -174,7 +174,6 @@ void Simulation::element_strain_impl() {
           fluid_.first_floor_y_m = e_.y[i];
         }
       }
-      e_.dpressure[i] = dP;
       e_.pressure_applied[i] += dP;
       e_.pore_pressure[i] = e_.pressure_applied[i];
       dm = pf.d_mean(tr2, dP);

@@ -48,10 +48,10 @@ struct Elements {
   // and this step's return (scale M, trial and final mean stress)
   std::vector<double> gamma_p, theta_p, ret_m, ret_mean_tr, ret_mean_fin;
   // pore fluid (only in a scene with a [fluid] table): pore volume (m³), fluid mass (kg),
-  // absolute pore pressure (Pa), the pressure the stresses carry (Pa), this step's pressure change
-  // applied to the stresses (Pa), boundary conductance to the reservoir (m²/(Pa s)), fixed-strain
-  // storage dm/dP (kg/Pa), reservoir flag (held at the boundary pressure), and a floor flag
-  std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied, dpressure;
+  // absolute pore pressure (Pa), the pressure the stresses carry (Pa), boundary conductance to the
+  // reservoir (m²/(Pa s)), fixed-strain storage dm/dP (kg/Pa), reservoir flag (held at the
+  // boundary pressure), and a flag for elements at a floor this step (P = 0 or closed pores)
+  std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied;
   std::vector<double> boundary_conductance, storage, fluid_dm, density;
   std::vector<double> permeability;  // k of the element (m²); pairs use the harmonic mean
   std::vector<std::uint8_t> reservoir, floored;

@@ -61,15 +61,6 @@ std::int64_t count_of(const toml::node& n, const std::string& file, const std::s
   return *i;
 }
 
-// Flattens nested TOML tables into dotted keys ({solid = {porosity = x}} -> "solid.porosity").
-void flatten(const toml::table& t, const std::string& prefix,
-             std::vector<std::pair<std::string, const toml::node*>>& out) {
-  for (const auto& [k, v] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = v.as_table()) flatten(*sub, key, out);
-    else out.emplace_back(key, &v);
-  }
-}
 
 // A mapping from the unit interval to [lo, hi] for sampled factors.
 struct Range {

@@ -19,13 +19,13 @@ std::mutex& hdf5_mutex() {  // the HDF5 library may be built without thread safe
   return m;
 }
 
-template <class E>
-void add_optional_columns(const E& e, Snapshot& s) {
-  if constexpr (requires { e.szz; })
-    if (e.szz.size() == s.count) s.fields.emplace_back("szz", e.szz);
-  if constexpr (requires { e.pore_pressure; })
-    if (e.pore_pressure.size() == s.count)
-      s.fields.emplace_back("pore_pressure", std::vector<double>(e.pore_pressure.begin(), e.pore_pressure.end()));
+void add_optional_columns(const Elements& e, Snapshot& s) {
+  // columns of absent physics are empty: plane stress has no szz, a dry scene no fluid
+  if (e.szz.size() == s.count) s.fields.emplace_back("szz", e.szz);
+  if (e.pore_pressure.size() == s.count) {
+    s.fields.emplace_back("pore_pressure", e.pore_pressure);
+    s.fields.emplace_back("desaturated", std::vector<double>(e.floored.begin(), e.floored.end()));
+  }
 }
 
 struct H5 {  // closes an HDF5 handle with its close function

@@ -103,14 +103,6 @@ void read_variables(Study& st, const toml::table& t, const std::string& file) {
   }
 }
 
-void flatten(const toml::table& t, const std::string& prefix,
-             std::vector<std::pair<std::string, const toml::node*>>& out) {
-  for (const auto& [k, v] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = v.as_table()) flatten(*sub, key, out);
-    else out.emplace_back(key, &v);
-  }
-}
 
 void read_derive(Study& st, const toml::table& t, const std::string& file,
                  const std::map<std::string, SourceLoc>& swept) {
@@ -208,6 +200,15 @@ void read_base_overrides(const toml::table& t, const std::string& file, ParamSet
 }
 
 }  // namespace
+
+void flatten(const toml::table& t, const std::string& prefix,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = v.as_table()) flatten(*sub, key, out);
+    else out.emplace_back(key, &v);
+  }
+}
 
 std::vector<std::string> Study::columns() const {
   std::vector<std::string> c;

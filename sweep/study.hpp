@@ -68,6 +68,9 @@ Study read_study(const std::string& path);
 
 // Helpers shared by the factor readers.
 SourceLoc loc_of(const toml::node& n, const std::string& file);
+// Flattens nested TOML tables into dotted keys ({solid = {porosity = x}} -> "solid.porosity").
+void flatten(const toml::table& t, const std::string& prefix,
+             std::vector<std::pair<std::string, const toml::node*>>& out);
 // A TOML scalar as a value for `key` (a registered scene key or a variable); validated.
 ParamValue value_for(const Study& st, const std::string& key, const toml::node& n,
                      const std::string& file);
