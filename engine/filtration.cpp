@@ -20,8 +20,7 @@ struct Simulation::ImplicitFiltration {
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
 };
 
-law::PoreFluidElement Simulation::pore_fluid_law() const {
-  const Material& m = materials_[0];
+law::PoreFluidElement Simulation::pore_fluid_law(const Material& m) const {
   const FluidParams& f = *scene_.fluid;
   const bool ps = scene_.plane == Plane::stress;
   law::PoreFluidElement pf{};
@@ -43,7 +42,6 @@ law::PoreFluidElement Simulation::pore_fluid_law() const {
 
 void Simulation::setup_fluid() {
   const FluidParams& f = *scene_.fluid;
-  const Material& m = materials_[0];
   const std::size_t N = e_.size(), P = p_.size();
   const double d = lattice_.d;
   e_.pore_volume.resize(N);
@@ -55,12 +53,15 @@ void Simulation::setup_fluid() {
   e_.fluid_dm.assign(N, 0.0);
   e_.density.assign(N, 0.0);
   e_.reservoir.assign(N, 0);
+  e_.hold_pressure.assign(N, f.boundary_pressure_Pa);
   e_.floored.assign(N, 0);
 
-  const double k = m.permeability_m2, eta = f.viscosity_Pa_s;
+  const double eta = f.viscosity_Pa_s;
   e_.permeability.resize(N);
   for (std::size_t i = 0; i < N; ++i) e_.permeability[i] = materials_[e_.material[i]].permeability_m2;
-  stages_.filtration = k > 0;
+  // filtration runs if any material is permeable (k = 0 everywhere: undrained, no stage)
+  stages_.filtration = false;
+  for (const auto& m : materials_) stages_.filtration = stages_.filtration || m.permeability_m2 > 0;
   // conductance of a pair: S k_ij / (eta r0), k_ij the harmonic mean of the two elements' k
   p_.conductance.assign(P, 0.0);
   if (stages_.filtration)
@@ -69,7 +70,8 @@ void Simulation::setup_fluid() {
       const double kij = (ki > 0 && kj > 0) ? 2 * ki * kj / (ki + kj) : 0.0;
       p_.conductance[q] = p_.area[q] * kij / (eta * d);
     }
-  const double C = stages_.filtration ? p_.area[0] * k / (eta * d) : 0.0;
+  // conductance of a missing neighbour's half-link across a face, of the element's own k
+  auto face_conductance = [&](std::size_t i) { return p_.area[0] * e_.permeability[i] / (eta * d); };
 
   // Faces (docs/model.md "Fluid boundaries"): each missing neighbour across a drained face is a
   // ghost at the reservoir pressure mirrored antisymmetrically, i.e. conductance 2C to the
@@ -104,6 +106,7 @@ void Simulation::setup_fluid() {
     const bool at_right = !lattice_.periodic_x && x == row_max[r];
     if (!stages_.filtration) continue;  // k = 0: nothing crosses a face either
     double cb = 0;
+    const double C = face_conductance(i);
     const double row_scale = impermeable_row(r) ? row_fix : 1.0;
     if (at_left && f.left == FluidFace::drained) {
       if (long_row) e_.reservoir[i] = 1;
@@ -120,12 +123,13 @@ void Simulation::setup_fluid() {
     if (e_.reservoir[i]) reservoir_elements_.push_back(std::uint32_t(i));
   }
 
-  const auto pf = pore_fluid_law();
   for (std::size_t i = 0; i < N; ++i) {
-    e_.pore_volume[i] = m.porosity * e_.volume[i];
+    const auto& pf = laws_of(i).pore;
+    const double phi0 = materials_[e_.material[i]].porosity;
+    e_.pore_volume[i] = phi0 * e_.volume[i];
     if (e_.reservoir[i]) e_.pore_pressure[i] = e_.pressure_applied[i] = f.boundary_pressure_Pa;
     e_.fluid_mass[i] = pf.mass_at(e_.pore_pressure[i], e_.pore_volume[i]);
-    e_.storage[i] = pf.storage(e_.fluid_mass[i], e_.pore_volume[i], e_.volume[i], m.porosity);
+    e_.storage[i] = pf.storage(e_.fluid_mass[i], e_.pore_volume[i], e_.volume[i], phi0);
   }
   if (!stages_.filtration) return;
 
@@ -200,11 +204,10 @@ void Simulation::filtration() {
   hold_reservoirs();
   if (!stages_.mechanics) {
     // rigid skeleton: the pressure follows the mass at fixed pore volume (equation of state)
-    const auto pf = pore_fluid_law();
     for (std::size_t i = 0; i < e_.size(); ++i)
       if (!e_.reservoir[i])
         e_.pore_pressure[i] = e_.pressure_applied[i] =
-            std::max(0.0, pf.pressure(e_.fluid_mass[i], e_.pore_volume[i]));
+            std::max(0.0, laws_of(i).pore.pressure(e_.fluid_mass[i], e_.pore_volume[i]));
   }
 }
 
@@ -302,13 +305,25 @@ void Simulation::filtration_implicit() {
 
 // Elements held at the reservoir pressure exchange whatever mass that takes with the reservoir.
 void Simulation::hold_reservoirs() {
-  const auto pf = pore_fluid_law();
-  const double Pb = scene_.fluid->boundary_pressure_Pa;
   for (const auto i : reservoir_elements_) {
-    const double m = pf.mass_at(Pb, e_.pore_volume[i]);
+    const double Pb = e_.hold_pressure[i];
+    const double m = laws_of(i).pore.mass_at(Pb, e_.pore_volume[i]);
     fluid_.reservoir_inflow_kg += m - e_.fluid_mass[i];
     e_.fluid_mass[i] = m;
     e_.pore_pressure[i] = Pb;
+  }
+}
+
+void Simulation::hold_pressure(const std::vector<std::uint32_t>& elements, double P_Pa) {
+  assert(stages_.fluid);
+  for (const auto i : elements) {
+    if (!e_.reservoir[i]) reservoir_elements_.push_back(i);
+    e_.reservoir[i] = 1;
+    e_.hold_pressure[i] = P_Pa;
+    e_.pore_pressure[i] = e_.pressure_applied[i] = P_Pa;
+    const double m = laws_of(i).pore.mass_at(P_Pa, e_.pore_volume[i]);
+    fluid_.reservoir_inflow_kg += m - e_.fluid_mass[i];
+    e_.fluid_mass[i] = m;
   }
 }
 

@@ -20,6 +20,7 @@ struct Material {
   double dilatancy = 0.36;                  // Lambda
   double yield_stress_Pa = 21.7e6;          // Y
   double contact_friction = 0.5;            // mu
+  int post_failure = 0;                     // law::PostFailure: 0 effective, 1 total, 2 none
   bool plasticity = false;
   bool fracture = true;
   double strength_scatter = 0;              // relative std of sigma_c per pair

@@ -71,6 +71,10 @@ void add_material(std::vector<ParamSpec>& v, const std::string& t) {
   v.push_back(nonneg(t + ".dilatancy", "-", "Lambda of the Nikolaevskiy flow rule"));
   v.push_back(positive(t + ".yield_stress", "Pa", "Y of the yield criterion"));
   v.push_back(nonneg(t + ".contact_friction", "-", "Coulomb friction mu of unlinked pairs"));
+  v.push_back(text(t + ".post_failure", {"effective", "total", "none"},
+                   "what a broken pair carries: compression and friction on the effective stress "
+                   "(default), on the total stress, or nothing"));
+  v.back().identity_neutral = "\"effective\"";
   v.push_back(boolean(t + ".plasticity", "Nikolaevskiy plasticity on (default false)"));
   v.push_back(boolean(t + ".fracture", "Drucker-Prager pair fracture on (default true)"));
   v.push_back(nonneg(t + ".strength_scatter", "-",
@@ -106,9 +110,11 @@ std::vector<ParamSpec> build() {
   v.push_back(text("fluid.skeleton", {"deformable", "rigid"},
                    "rigid: mechanics off, pore volumes fixed (pressure diffusion only)"));
 
-  v.push_back(text("loading.mode", {"velocity", "stress"},
-                   "velocity-controlled platen, or a traction on the top row (ramp, then hold)"));
-  v.push_back(positive("loading.target_stress", "Pa", "stress mode: traction to reach and hold"));
+  v.push_back(text("loading.mode", {"velocity", "stress", "force"},
+                   "velocity-controlled platen, a traction on the top row, or a rigid platen under a "
+                   "servo-controlled force (stress and force: ramp, then hold)"));
+  v.push_back(positive("loading.target_stress", "Pa",
+                       "stress and force modes: the stress to reach and hold"));
   v.push_back(positive("loading.strain_rate", "1/s", "epsilon_dot = V/H"));
   v.push_back(text("loading.direction", {"compression", "tension"}, "sense of the platen motion"));
   v.push_back(text("loading.platen", {"frictionless", "bonded"},

@@ -57,6 +57,10 @@ struct ParamSpec {
   bool lo_open = false;           // range is (lo, hi] instead of [lo, hi]
   std::vector<std::string> choices;  // allowed values for text keys
   bool identity = true;           // enters the run id (physics/numerics); false for output keys
+  // A key added after the first published model whose value here reproduces the earlier physics
+  // (JSON text, e.g. "\"effective\"" or "0.0"): at that value it is left out of the run id, so
+  // stored studies keep their ids; any other value enters it. Empty: always enters.
+  std::string identity_neutral;
   std::string allowed_text() const;
 };
 

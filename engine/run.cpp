@@ -38,56 +38,15 @@ void write_series_csv(const std::filesystem::path& path, const Series& s) {
   }
 }
 
-// Pore pressure and mean stress along the mid-height row.
-void take_profile(const Simulation& sim, ProbeProfile& p) {
-  const auto& e = sim.elements();
-  const auto& row = sim.mid_row();
-  p.x.resize(row.size());
-  p.pressure.resize(row.size());
-  p.mean.resize(row.size());
-  const bool szz = !e.szz.empty(), fluid = !e.pore_pressure.empty();
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    const auto i = row[k];
-    p.x[k] = e.x[i];
-    p.pressure[k] = fluid ? e.pore_pressure[i] : 0.0;
-    p.mean[k] = (e.sxx[i] + e.syy[i] + (szz ? e.szz[i] : 0.0)) / 3;
-  }
-}
-
 void write_profiles_csv(const std::filesystem::path& path, const std::vector<ProbeProfile>& ps) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  f << "label,axial_strain,axial_stress_Pa,x_m,pore_pressure_Pa,sigma_mean_Pa\n";
+  const std::string coord = ps.empty() ? "x_m" : ps.front().coordinate;
+  f << "label,axial_strain,axial_stress_Pa," << coord << ",pore_pressure_Pa,sigma_mean_Pa\n";
   for (const auto& p : ps)
     for (std::size_t k = 0; k < p.x.size(); ++k)
       f << p.label << "," << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", p.strain,
                                          p.stress, p.x[k], p.pressure[k], p.mean[k]);
-}
-
-// Outcomes derived from the parameters alone (parameters.md "Derived quantities").
-nlohmann::json derived_outcomes(const Scene& s) {
-  nlohmann::json o = nlohmann::json::object();
-  if (!s.fluid) return o;
-  const Material& m = s.solid;
-  const FluidParams& f = *s.fluid;
-  const double k = m.permeability_m2, W = s.width_m, phi = m.porosity;
-  const double A = k > 0 ? s.loading.strain_rate_1_s * f.viscosity_Pa_s * phi * W * W / (4 * k)
-                         : INFINITY;
-  o["a_fluid_Pa"] = std::isfinite(A) ? nlohmann::json(A) : nlohmann::json(nullptr);
-  // eq. 12, both readings of model.md sec. 8, with the seed's K = 3 K_b
-  const double Kseed = 3 * m.bulk_modulus_Pa, E = m.young_modulus_Pa, a = m.biot_a,
-               b = m.pore_pressure_factor, sc = m.compressive_strength_Pa;
-  const double c_main = E * a * std::pow(phi, 2.0 / 3) / Kseed * b / std::sqrt(sc);
-  const double c_alt = E * E * a / (phi * Kseed * Kseed * Kseed) * b * std::sqrt(sc);
-  o["c_solid_main_inv_sqrt_Pa"] = c_main;
-  o["c_solid_alt_inv_sqrt_Pa"] = c_alt;
-  o["a_fluid_c_solid_main"] = std::isfinite(A) ? nlohmann::json(A * c_main) : nlohmann::json(nullptr);
-  o["a_fluid_c_solid_alt"] = std::isfinite(A) ? nlohmann::json(A * c_alt) : nlohmann::json(nullptr);
-  // eq. 11 in true moduli (verification.md sec. 4)
-  const double lam = m.strength_ratio, Ks = m.grain_bulk_modulus_Pa, K = m.bulk_modulus_Pa;
-  o["sigma_min_eq11_Pa"] =
-      sc / (1 + 0.5 * (lam - 1) * (b * f.bulk_modulus_Pa / phi) * (1 / K - 1 / Ks));
-  return o;
 }
 
 }  // namespace
@@ -95,6 +54,7 @@ nlohmann::json derived_outcomes(const Scene& s) {
 RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
   Simulation sim(scene);
+  Protocol& protocol = sim.protocol();
   const auto derived = sim.derived();
   if (opt.print_stages) {
     std::string st;
@@ -103,29 +63,22 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
                              sim.elements().size(), sim.pairs().size(), sim.dt(), st);
   }
 
-  const double sign = scene.loading.sign;  // measure stress and strain in the loading sense
-  const double dt = sim.dt();
   std::int64_t every = scene.limits.series_every;
-  if (every <= 0) {
-    const double peak_strain_guess =
-        1.5 * scene.solid.compressive_strength_Pa / scene.solid.young_modulus_Pa;
-    const double steps_guess =
-        scene.loading.ramp_time_s / dt + peak_strain_guess / (scene.loading.strain_rate_1_s * dt);
-    every = std::max<std::int64_t>(1, std::int64_t(steps_guess / 1000));
-  }
+  if (every <= 0) every = std::max<std::int64_t>(1, protocol.steps_guess(sim) / 1000);
 
   RunResult res;
-  res.series.columns = {"time_s",        "axial_strain",   "axial_stress_Pa",
-                        "lateral_strain", "broken_pairs",  "kinetic_energy_J",
-                        "internal_work_J", "external_work_J", "damping_work_J"};
+  const std::vector<SeriesColumn> columns = protocol.series_columns(sim);
+  res.series.columns = {"time_s"};
+  for (const auto& c : columns) res.series.columns.push_back(c.name);
   double peak = 0, strain_at_peak = 0, first_failure = NAN, first_failure_strain = NAN;
   std::string status, message;
   std::size_t next_snapshot = 0;
   const auto t0 = clock::now();
   const bool fluid = scene.fluid.has_value();
+  const std::uint32_t probe = protocol.probe_element();
   const double mass0 = fluid ? sim.total_fluid_mass() : 0.0;
-  double peak_centre_pressure = fluid ? sim.elements().pore_pressure[sim.centre_element()] : NAN;
-  double centre_pressure_at_peak = peak_centre_pressure;
+  double peak_probe_pressure = fluid ? sim.elements().pore_pressure[probe] : NAN;
+  double probe_pressure_at_peak = peak_probe_pressure;
   std::vector<ProbeProfile> profiles;
   ProbeProfile at_peak;
   at_peak.label = "peak";
@@ -134,34 +87,34 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   const double profile_dt = scene.limits.profile_every_time;
   double next_profile_time = profile_dt;
 
-  auto record = [&](double strain, double stress) {
-    const auto& en = sim.energy();
-    res.series.rows.push_back({sim.time(), strain, stress, sim.strain_xx_mid(),
-                               double(sim.broken_pairs()), sim.kinetic_energy(),
-                               en.internal_work, en.external_work, en.damping_work});
+  auto record = [&]() {
+    std::vector<double> row;
+    row.reserve(columns.size() + 1);
+    row.push_back(sim.time());
+    for (const auto& c : columns) row.push_back(c.value(sim));
+    res.series.rows.push_back(std::move(row));
   };
 
   while (true) {
     sim.step();
-    const double strain = sign * sim.strain_yy();
-    const double stress = sign * sim.sigma_yy_platens();
+    protocol.after_step(sim);
+    const Reading now = protocol.reading(sim);
+    const double strain = now.strain, stress = now.stress;
     if (stress > peak) {
       peak = stress;
       strain_at_peak = strain;
       at_peak.strain = strain;
       at_peak.stress = stress;
-      take_profile(sim, at_peak);
-      if (fluid) centre_pressure_at_peak = sim.elements().pore_pressure[sim.centre_element()];
+      protocol.take_profile(sim, at_peak);
+      if (fluid) probe_pressure_at_peak = sim.elements().pore_pressure[probe];
     }
-    if (fluid)
-      peak_centre_pressure =
-          std::max(peak_centre_pressure, sim.elements().pore_pressure[sim.centre_element()]);
+    if (fluid) peak_probe_pressure = std::max(peak_probe_pressure, sim.elements().pore_pressure[probe]);
     auto add_profile = [&](std::string label) {
       ProbeProfile p;
       p.label = std::move(label);
       p.strain = strain;
       p.stress = stress;
-      take_profile(sim, p);
+      protocol.take_profile(sim, p);
       profiles.push_back(std::move(p));
     };
     if (profile_every > 0 && strain >= next_profile) {
@@ -177,10 +130,10 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       first_failure_strain = strain;
     }
     const std::int64_t n = sim.steps();
-    if (n % every == 0) record(strain, stress);
+    if (n % every == 0) record();
     while (opt.on_snapshot && next_snapshot < opt.snapshot_strains.size() &&
            strain >= opt.snapshot_strains[next_snapshot]) {
-      opt.on_snapshot(sim, fmt::format("strain_{:.6g}", opt.snapshot_strains[next_snapshot]));
+      opt.on_snapshot(sim.snapshot(fmt::format("strain_{:.6g}", opt.snapshot_strains[next_snapshot])));
       ++next_snapshot;
     }
     if (n % 64 == 0 && (!sim.state_finite() || !std::isfinite(stress))) {
@@ -199,18 +152,14 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
         break;
       }
     }
-    if (sim.broken_pairs() > 0 && stress < scene.limits.stop_drop_fraction * peak) {
-      status = "ok";
-      message = fmt::format("stress fell below {} of its peak", scene.limits.stop_drop_fraction);
-      break;
-    }
-    if (strain >= scene.limits.max_strain) {
-      status = "max_strain";
-      message = fmt::format("reached run.max_strain = {}", scene.limits.max_strain);
+    const StopDecision d = protocol.stop(sim, now, {peak, sim.broken_pairs()});
+    if (d.stop) {
+      status = d.status;
+      message = d.message;
       break;
     }
     if (scene.limits.max_time_s > 0 && sim.time() >= scene.limits.max_time_s) {
-      status = "ok";
+      status = "max_time";  // the run's duration, not a strength (a fit leaves it out)
       message = fmt::format("reached run.max_time = {} s", scene.limits.max_time_s);
       break;
     }
@@ -227,8 +176,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     }
   }
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-  record(sign * sim.strain_yy(), sign * sim.sigma_yy_platens());
-  if (opt.on_snapshot) opt.on_snapshot(sim, "end");
+  record();
+  if (opt.on_snapshot) opt.on_snapshot(sim.snapshot("end"));
 
   const auto& en = sim.energy();
   const double ke = sim.kinetic_energy();
@@ -251,13 +200,14 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       {"element_steps_per_s", double(sim.elements().size()) * double(sim.steps()) / wall},
       {"energy_balance_error", num(balance / scale)},
   };
-  const nlohmann::json derived_o = derived_outcomes(scene);
+  const nlohmann::json derived_o = protocol.derived_outcomes(), protocol_o = protocol.outcomes(sim);
   for (const auto& [k, v] : derived_o.items()) res.outcomes[k] = v;
+  for (const auto& [k, v] : protocol_o.items()) res.outcomes[k] = v;
   if (fluid) {
     const auto& fl = sim.fluid_ledger();
     const double mass = sim.total_fluid_mass();
-    res.outcomes["peak_pore_pressure_centre_Pa"] = num(peak_centre_pressure);
-    res.outcomes["pore_pressure_centre_at_peak_Pa"] = num(centre_pressure_at_peak);
+    res.outcomes["peak_pore_pressure_centre_Pa"] = num(peak_probe_pressure);
+    res.outcomes["pore_pressure_centre_at_peak_Pa"] = num(probe_pressure_at_peak);
     res.outcomes["fluid_mass_change_kg"] = mass - mass0;
     res.outcomes["fluid_reservoir_inflow_kg"] = fl.reservoir_inflow_kg;
     res.outcomes["fluid_mass_balance_error"] =

@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/protocol.hpp"
 #include "engine/scene.hpp"
+#include "engine/snapshot.hpp"
 
 namespace hca {
 
@@ -22,23 +24,17 @@ struct Series {
   std::vector<std::vector<double>> rows;
 };
 
-// Pore pressure and mean stress along the probe line (the mid-height row) at one moment.
-struct ProbeProfile {
-  std::string label;  // "peak", "strain_0.001", ...
-  double strain = 0, stress = 0;  // axial, in the loading sense
-  std::vector<double> x, pressure, mean;  // m, Pa (absolute), Pa (tension positive)
-};
-
 struct RunOptions {
   std::filesystem::path out_dir;  // empty: write nothing
   bool print_stages = false;      // print the stage list and derived numerics to stderr
-  // Called at each requested axial strain (magnitude, ascending) and once at the end.
+  // Called with the element fields at each requested strain (the protocol's reading, ascending)
+  // and once at the end.
   std::vector<double> snapshot_strains;
-  std::function<void(const Simulation&, const std::string& label)> on_snapshot;
+  std::function<void(FieldSnapshot)> on_snapshot;
 };
 
 struct RunResult {
-  std::string status;        // ok | max_strain | max_steps | timeout | unstable
+  std::string status;        // ok | max_strain | max_time | max_steps | timeout | unstable
   std::string message;
   nlohmann::json outcomes;   // scalar outcomes (strength_Pa, strain_at_peak, ...)
   nlohmann::json summary;    // the whole run record (scene, derived numerics, outcomes, provenance)

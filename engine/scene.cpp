@@ -1,6 +1,9 @@
 // Resolving a scene: defaults, derived constants, consistency checks, canonical record, run id.
 #include "engine/scene.hpp"
 
+#include "engine/protocol.hpp"
+#include "engine/scene_reader.hpp"
+
 #include <fmt/format.h>
 #include <openssl/evp.h>
 
@@ -9,41 +12,7 @@
 namespace hca {
 namespace {
 
-struct Getter {
-  const ParamSet& set;
-  nlohmann::json& out;
-
-  double real(const std::string& key, double fallback) {
-    double v = fallback;
-    if (const Param* p = set.find(key)) v = std::get<double>(p->value);
-    out[key] = v;
-    return v;
-  }
-  std::int64_t integer(const std::string& key, std::int64_t fallback) {
-    std::int64_t v = fallback;
-    if (const Param* p = set.find(key)) v = std::get<std::int64_t>(p->value);
-    out[key] = v;
-    return v;
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    bool v = fallback;
-    if (const Param* p = set.find(key)) v = std::get<bool>(p->value);
-    out[key] = v;
-    return v;
-  }
-  std::string text(const std::string& key, const std::string& fallback) {
-    std::string v = fallback;
-    if (const Param* p = set.find(key)) v = std::get<std::string>(p->value);
-    out[key] = v;
-    return v;
-  }
-  SourceLoc where(const std::string& key) const {
-    if (const Param* p = set.find(key)) return p->where;
-    return SourceLoc{set.file, 0, 0};
-  }
-};
-
-Material read_material(Getter& g, const std::string& t) {
+Material read_material(SceneReader& g, const std::string& t) {
   Material m;
   m.young_modulus_Pa = g.real(t + ".young_modulus", 15e9);
   m.bulk_modulus_Pa = g.real(t + ".bulk_modulus", 12.5e9);
@@ -58,6 +27,8 @@ Material read_material(Getter& g, const std::string& t) {
   m.dilatancy = g.real(t + ".dilatancy", 0.36);
   m.yield_stress_Pa = g.real(t + ".yield_stress", 21.7e6);
   m.contact_friction = g.real(t + ".contact_friction", 0.5);
+  const std::string pf = g.text(t + ".post_failure", "effective");
+  m.post_failure = pf == "total" ? 1 : pf == "none" ? 2 : 0;  // law::PostFailure
   m.plasticity = g.boolean(t + ".plasticity", false);
   m.fracture = g.boolean(t + ".fracture", true);
   m.strength_scatter = g.real(t + ".strength_scatter", 0);
@@ -90,7 +61,7 @@ double p_wave_speed(const Material& m, Plane plane) {
 Scene resolve_scene(const ParamSet& given) {
   Scene s;
   s.file = given.file;
-  Getter g{given, s.resolved};
+  SceneReader g{given, s.resolved};
   s.kind = g.text("scene.kind", "uniaxial");
   s.plane = g.text("scene.plane", s.kind == "uniaxial" ? "stress" : "strain") == "stress"
                 ? Plane::stress
@@ -171,23 +142,7 @@ Scene resolve_scene(const ParamSet& given) {
     s.fluid = f;
   }
 
-  s.loading.stress_controlled = g.text("loading.mode", "velocity") == "stress";
-  if (s.loading.stress_controlled) {
-    if (!given.has("loading.target_stress"))
-      throw InputError(g.where("loading.mode"), "loading.target_stress", "",
-                       "loading.mode = \"stress\" needs the stress to hold", "a number > 0 Pa");
-    s.loading.target_stress_Pa = g.real("loading.target_stress", 0);
-    if (!given.has("run.max_time"))
-      throw InputError(g.where("loading.mode"), "run.max_time", "",
-                       "a stress-controlled run needs its duration", "a number > 0 s");
-  }
-  s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
-  s.loading.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
-  // Platen rows follow the platen in y in both senses (they pull in tension); "bonded" also holds
-  // them in x.
-  s.loading.bonded_platens = g.text("loading.platen", "frictionless") == "bonded";
-  const double cp = p_wave_speed(s.solid, s.plane);
-  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
+  protocol_spec(s.kind).resolve(g, s);  // the protocol's own keys (loading.*, ...)
 
   s.numerics.dt_safety = g.real("numerics.dt_safety", 0.15);
   const std::string damping = g.text("numerics.damping", "pair_viscous");
@@ -212,7 +167,9 @@ nlohmann::json identity_json(const Scene& scene) {
   nlohmann::json id = nlohmann::json::object();
   for (const auto& [k, v] : scene.resolved.items()) {
     const ParamSpec* spec = find_param_spec(k);
-    if (spec && spec->identity) id[k] = v;
+    if (!spec || !spec->identity) continue;
+    if (!spec->identity_neutral.empty() && v.dump() == spec->identity_neutral) continue;
+    id[k] = v;
   }
   return id;
 }

@@ -39,9 +39,13 @@ struct FluidParams {
   double feedback_gain = 0;             // g = K_fl a^2 beta_eff/(phi K) (rule "stress")
 };
 
+// velocity: the top platen row moves at V(t); stress: a traction on the top row's face; force: the
+// top platen is a rigid body under a servo-controlled force (engine/boundary.hpp)
+enum class LoadingMode { velocity, stress, force };
+
 struct Loading {
-  bool stress_controlled = false;  // loading.mode = "stress": traction on the top row
-  double target_stress_Pa = 0;     // magnitude, in the loading sense
+  LoadingMode mode = LoadingMode::velocity;
+  double target_stress_Pa = 0;     // stress and force modes: magnitude, in the loading sense
   double strain_rate_1_s = 1.0;
   int sign = -1;              // -1 compression (top platen moves down), +1 tension
   bool bonded_platens = false;

@@ -7,6 +7,7 @@
 #include <random>
 #include <algorithm>
 
+#include "engine/laws/coulomb_contact.hpp"
 #include "engine/laws/pair_elastic.hpp"
 
 namespace hca {
@@ -15,7 +16,7 @@ std::vector<std::string> StageList::names() const {
   std::vector<std::string> s;
   if (mechanics) {
     s.push_back("kick_drift");
-    if (platens) s.push_back("platen_rows");
+    if (boundary_groups) s.push_back("boundary_groups");
     if (local_damping) s.push_back("local_damping");
     s.push_back("pair_increments");
     std::string es = plane_strain ? "element_strain(plane_strain" : "element_strain(plane_stress";
@@ -35,18 +36,44 @@ std::vector<std::string> StageList::names() const {
   return s;
 }
 
-Simulation::Simulation(const Scene& scene)
-    : scene_(scene) {
+Simulation::Simulation(const Scene& scene, SimOptions options)
+    : scene_(scene), options_(options) {
   setup(make_hex_lattice(scene.width_m, scene.height_m, scene.element_size_m, scene.periodic_x));
 }
 
-Simulation::Simulation(const Scene& scene, Lattice lattice) : scene_(scene) {
+Simulation::Simulation(const Scene& scene, Lattice lattice, SimOptions options)
+    : scene_(scene), options_(options) {
   setup(std::move(lattice));
 }
 
-void Simulation::setup(Lattice lattice) {
+Simulation::Simulation(const Scene& scene, std::unique_ptr<Protocol> protocol, SimOptions options)
+    : scene_(scene), options_(options) {
+  setup(make_hex_lattice(scene.width_m, scene.height_m, scene.element_size_m, scene.periodic_x),
+        std::move(protocol));
+}
+
+std::size_t Simulation::add_group(BoundaryGroup group) {
+  assert(groups_.size() < kNoGroup);
+  const auto g = std::uint8_t(groups_.size());
+  for (const auto i : group.elements) {
+    assert(e_.group[i] == kNoGroup);  // an element belongs to one group at most
+    e_.group[i] = g;
+  }
+  groups_.push_back(std::move(group));
+  group_step_.resize(groups_.size());
+  return g;
+}
+
+BoundaryGroup& Simulation::group(const std::string& name) {
+  for (auto& g : groups_)
+    if (g.name == name) return g;
+  throw std::out_of_range("no boundary group '" + name + "'");
+}
+
+void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
   lattice_ = std::move(lattice);
-  materials_ = {scene_.solid};
+  protocol_ = protocol ? std::move(protocol) : protocol_spec(scene_.kind).make(scene_);
+  materials_ = protocol_->materials();
   const std::size_t N = lattice_.size(), P = lattice_.pairs.size();
   const double d = lattice_.d;
   const double volume = std::sqrt(3.0) / 2 * d * d;  // hexagonal cell x 1 m
@@ -65,27 +92,30 @@ void Simulation::setup(Lattice lattice) {
   e_.force.assign(N, ForceSums{});
   e_.love.assign(N, LoveSums{});
   for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.dsigma_mean,
-                  &e_.sxx, &e_.syy, &e_.sxy, &e_.platen_fx, &e_.platen_fy, &e_.dp_stress})
+                  &e_.sxx, &e_.syy, &e_.sxy, &e_.boundary_fx, &e_.boundary_fy, &e_.dp_stress})
     *c = zeros(N);
   if (stages_.plane_strain) e_.szz = zeros(N);
-  e_.mass.assign(N, materials_[0].density_kg_m3 * volume);
+  e_.material.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    e_.material[i] = protocol_->material_of(lattice_, i);
+    assert(e_.material[i] < materials_.size());
+  }
+  e_.mass.resize(N);
+  for (std::size_t i = 0; i < N; ++i) e_.mass[i] = materials_[e_.material[i]].density_kg_m3 * volume;
   e_.volume.assign(N, volume);
   e_.inertia.resize(N);
   for (std::size_t i = 0; i < N; ++i) e_.inertia[i] = e_.mass[i] * d_eq2 / 8;
-  e_.material.assign(N, 0);
-  e_.role.assign(N, std::uint8_t(Role::interior));
-  for (std::size_t i = 0; i < N; ++i) {
-    if (lattice_.row[i] == 0) {
-      e_.role[i] = std::uint8_t(Role::bottom_platen);
-      bottom_row_.push_back(std::uint32_t(i));
-    } else if (lattice_.row[i] == lattice_.rows - 1) {
-      e_.role[i] = std::uint8_t(Role::top_platen);
-      top_row_.push_back(std::uint32_t(i));
-    } else if (lattice_.row[i] == lattice_.rows / 2) {
-      mid_row_.push_back(std::uint32_t(i));
-    }
+  e_.group.assign(N, kNoGroup);
+  for (const auto& m : materials_) {
+    ElementLaws L{law::PlaneStrainClosure(m), law::PlaneStressClosure(m), m.many_body_c,
+                  law::PoreFluidElement{},
+                  law::Nikolaevskiy{m.shear_modulus_Pa, m.bulk_modulus_Pa, m.internal_friction,
+                                    m.dilatancy, m.yield_stress_Pa},
+                  law::DruckerPrager{m.strength_ratio}, m.pore_pressure_factor, m.biot_a};
+    if (stages_.fluid) L.pore = pore_fluid_law(m);
+    laws_.push_back(L);
   }
-  platen_arm_ = std::sqrt(3.0) / 4 * d;
+  stages_.uniform_materials = options_.uniform_fast_path && materials_.size() == 1;
 
   // pairs and their constants
   std::mt19937_64 rng(scene_.seed);
@@ -106,6 +136,7 @@ void Simulation::setup(Lattice lattice) {
   p_.linked.assign(P, 1);
   p_.contact.assign(P, 1);
   p_.breakable.resize(P);
+  p_.post_failure.resize(P);
   for (std::size_t k = 0; k < P; ++k) {
     const auto& lp = lattice_.pairs[k];
     p_.i[k] = lp.i;
@@ -123,6 +154,8 @@ void Simulation::setup(Lattice lattice) {
     p_.strength_ratio[k] = 0.5 * (mi.strength_ratio + mj.strength_ratio);
     p_.friction[k] = 0.5 * (mi.contact_friction + mj.contact_friction);
     p_.breakable[k] = (mi.fracture && mj.fracture) ? 1 : 0;
+    p_.post_failure[k] = std::uint8_t(law::weaker(law::PostFailure(mi.post_failure),
+                                                  law::PostFailure(mj.post_failure)));
     if (p_.breakable[k]) stages_.fracture = true;
     if (stages_.pair_damping) {
       // zeta x critical damping of the pair's normal spring: k_n = stiffness S / r
@@ -132,7 +165,7 @@ void Simulation::setup(Lattice lattice) {
     }
   }
   // uniform pair constants: decided once, read once per loop instead of once per pair
-  if (P > 0) {
+  if (P > 0 && options_.uniform_fast_path) {
     uniform_ = {p_.stiffness[0], p_.mb_i[0], p_.mb_j[0], p_.love_weight[0], p_.area[0],
                 p_.damping[0]};
     stages_.uniform_pairs = true;
@@ -159,41 +192,14 @@ void Simulation::setup(Lattice lattice) {
 
   // time step from the P-wave speed of the stiffest material
   c_p_ = 0;
-  for (const auto& m : materials_) c_p_ = std::max(c_p_, p_wave_speed(m, scene_.plane));
+  for (const auto& m : materials_) c_p_ = std::max(c_p_, hca::p_wave_speed(m, scene_.plane));
   dt_ = scene_.numerics.dt_safety * d / c_p_;
 
-  // loading: smooth (sinusoidal) ramp to the final platen velocity (or traction), bottom fixed
-  stages_.platens = stages_.mechanics;
-  const double ramp = scene_.loading.ramp_time_s;
-  auto smooth = [ramp](double t) {
-    if (t >= ramp || ramp <= 0) return 1.0;
-    return 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
-  };
-  if (scene_.loading.stress_controlled) {
-    const double q = scene_.loading.target_stress_Pa * scene_.loading.sign;  // tension positive
-    top_traction = [q, smooth](double t) { return q * smooth(t); };
-  } else {
-    const double V = platen_velocity_final() * scene_.loading.sign;
-    top_velocity = [V, smooth](double t) { return V * smooth(t); };
-  }
-  bottom_velocity = [](double) { return 0.0; };
-  centre_ = 0;
-  {
-    const double cx = 0.5 * lattice_.per_row * d, cy = 0.5 * (lattice_.rows - 1) * lattice_.row_spacing();
-    double best = 1e300;
-    for (std::size_t i = 0; i < N; ++i) {
-      const double r2 = (lattice_.x[i] - cx) * (lattice_.x[i] - cx) + (lattice_.y[i] - cy) * (lattice_.y[i] - cy);
-      if (r2 < best) { best = r2; centre_ = std::uint32_t(i); }
-    }
-  }
-  std::sort(mid_row_.begin(), mid_row_.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return lattice_.x[a] < lattice_.x[b]; });
+  // the protocol's boundary groups, probe element and probe line
+  stages_.boundary_groups = stages_.mechanics;
+  protocol_->setup(*this);
   if (stages_.fluid) setup_fluid();
   pair_forces();  // geometry of the initial state (forces are zero)
-}
-
-double Simulation::platen_velocity_final() const {
-  return scene_.loading.strain_rate_1_s * lattice_.platen_distance();
 }
 
 void Simulation::step() {
@@ -213,12 +219,13 @@ void Simulation::step() {
 }
 
 void Simulation::element_strain() {
+  const bool u = stages_.uniform_materials;
   if (stages_.plane_strain) {
-    if (stages_.fluid) element_strain_impl<true, true>();
-    else element_strain_impl<true, false>();
+    if (stages_.fluid) u ? element_strain_impl<true, true, true>() : element_strain_impl<true, true, false>();
+    else u ? element_strain_impl<true, false, true>() : element_strain_impl<true, false, false>();
   } else {
-    if (stages_.fluid) element_strain_impl<false, true>();
-    else element_strain_impl<false, false>();
+    if (stages_.fluid) u ? element_strain_impl<false, true, true>() : element_strain_impl<false, true, false>();
+    else u ? element_strain_impl<false, false, true>() : element_strain_impl<false, false, false>();
   }
 }
 
@@ -226,25 +233,6 @@ double Simulation::total_fluid_mass() const {
   double m = 0;
   for (double v : e_.fluid_mass) m += v;
   return m;
-}
-
-double Simulation::sigma_yy_platens() const {
-  return (top_reaction_ - bottom_reaction_) / (2 * lattice_.load_width());
-}
-
-double Simulation::strain_yy() const {
-  return (top_displacement_ - bottom_displacement_) / lattice_.platen_distance();
-}
-
-double Simulation::strain_xx_mid() const {
-  if (mid_row_.size() < 2 || lattice_.periodic_x) return 0;
-  std::uint32_t left = mid_row_.front(), right = mid_row_.front();
-  for (auto i : mid_row_) {
-    if (lattice_.x[i] < lattice_.x[left]) left = i;
-    if (lattice_.x[i] > lattice_.x[right]) right = i;
-  }
-  const double L0 = lattice_.x[right] - lattice_.x[left];
-  return (e_.x[right] - e_.x[left]) / L0 - 1;
 }
 
 double Simulation::kinetic_energy() const {
@@ -261,41 +249,94 @@ bool Simulation::state_finite() const {
       return false;
   for (double p : e_.pore_pressure)
     if (!std::isfinite(p)) return false;
-  return std::isfinite(top_reaction_ + bottom_reaction_);
+  for (const auto& g : groups_)
+    if (!std::isfinite(g.reaction_x_N + g.reaction_y_N + g.displacement_x_m + g.displacement_y_m))
+      return false;
+  return true;
 }
 
 nlohmann::json Simulation::derived() const {
-  nlohmann::json j;
+  nlohmann::json j = protocol_->derived(*this);
+  j["scene_kind"] = protocol_->kind();
   j["dt_s"] = dt_;
   j["dt_rule"] = "numerics.dt_safety * d / c_P";
   j["p_wave_speed_m_s"] = c_p_;
   j["elements"] = e_.size();
   j["pairs"] = p_.size();
-  j["rows"] = lattice_.rows;
-  j["elements_per_short_row"] = lattice_.per_row;
-  j["platen_distance_m"] = lattice_.platen_distance();
-  j["load_width_m"] = lattice_.load_width();
-  j["platen_velocity_m_s"] = platen_velocity_final();
-  j["ramp_time_s"] = scene_.loading.ramp_time_s;
   j["stages"] = stages_.names();
-  j["shear_modulus_Pa"] = materials_[0].shear_modulus_Pa;
-  j["poisson_ratio"] = materials_[0].poisson_ratio;
-  j["biot_a"] = materials_[0].biot_a;
+  // the first material is the scene's solid; every material is listed with its derived constants
+  j["shear_modulus_Pa"] = scene_.solid.shear_modulus_Pa;
+  j["poisson_ratio"] = scene_.solid.poisson_ratio;
+  j["biot_a"] = scene_.solid.biot_a;
+  if (materials_.size() > 1) {
+    nlohmann::json ms = nlohmann::json::array();
+    for (const auto& m : materials_)
+      ms.push_back({{"shear_modulus_Pa", m.shear_modulus_Pa}, {"poisson_ratio", m.poisson_ratio},
+                    {"biot_a", m.biot_a}, {"permeability_m2", m.permeability_m2},
+                    {"plasticity", m.plasticity}, {"fracture", m.fracture}});
+    j["materials"] = ms;
+  }
   j["pair_damping_N_s_m"] = p_.damping.empty() ? 0.0 : p_.damping[0];
+  nlohmann::json gs = nlohmann::json::array();
+  for (const auto& g : groups_) {
+    nlohmann::json gj = {{"name", g.name}, {"elements", g.elements.size()},
+                         {"drive_x", g.x.name()}, {"drive_y", g.y.name()}};
+    if (g.servo_gain_m_s_N > 0) {
+      // loop gain G dt k of the servo, k = sqrt(3) G_s per element (engine/boundary.hpp)
+      const double Gs = material_of(g.elements.front()).shear_modulus_Pa;
+      gj["servo_gain_m_s_N"] = g.servo_gain_m_s_N;
+      gj["servo_loop_gain"] =
+          g.servo_gain_m_s_N * dt_ * std::sqrt(3.0) * Gs * double(g.elements.size());
+    }
+    gs.push_back(gj);
+  }
+  j["boundary_groups"] = gs;
   if (stages_.fluid) {
     j["fluid_feedback_gain"] = scene_.fluid->feedback_gain;
     j["filtration"] = !stages_.filtration ? "none (undrained)"
                       : stages_.implicit_filtration ? "implicit" : "explicit";
     j["filtration_substeps"] = stages_.filtration_substeps;
     j["filtration_dt_bound_s"] = fluid_dt_bound_;
-    const auto& f = *scene_.fluid;
-    const double k = materials_[0].permeability_m2;
-    j["filtration_time_s"] =
-        k > 0 ? nlohmann::json(materials_[0].porosity * f.viscosity_Pa_s * scene_.width_m *
-                               scene_.width_m / (4 * f.bulk_modulus_Pa * k))
-              : nlohmann::json(nullptr);
   }
   return j;
+}
+
+FieldSnapshot Simulation::snapshot(const std::string& label) const {
+  FieldSnapshot s;
+  s.label = label;
+  s.time_s = time_;
+  s.step = steps_;
+  s.strain = protocol_->reading(*this).strain;
+  s.count = e_.size();
+  s.xy.resize(2 * s.count);
+  for (std::size_t i = 0; i < s.count; ++i) {
+    s.xy[2 * i] = e_.x[i];
+    s.xy[2 * i + 1] = e_.y[i];
+  }
+  s.fields.emplace_back("radius", std::vector<double>(s.count, lattice_.d / 2));
+  s.fields.emplace_back("vx", e_.vx);
+  s.fields.emplace_back("vy", e_.vy);
+  s.fields.emplace_back("sxx", e_.sxx);
+  s.fields.emplace_back("syy", e_.syy);
+  s.fields.emplace_back("sxy", e_.sxy);
+  if (!e_.szz.empty()) s.fields.emplace_back("szz", e_.szz);
+  if (!e_.pore_pressure.empty()) {
+    s.fields.emplace_back("pore_pressure", e_.pore_pressure);
+    s.fields.emplace_back("desaturated", std::vector<double>(e_.floored.begin(), e_.floored.end()));
+  }
+  if (materials_.size() > 1)
+    s.fields.emplace_back("material", std::vector<double>(e_.material.begin(), e_.material.end()));
+  if (!e_.gamma_p.empty()) s.fields.emplace_back("gamma_p", e_.gamma_p);
+  std::vector<double> total(s.count, 0), broken(s.count, 0);
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    for (std::uint32_t el : {p_.i[k], p_.j[k]}) {
+      total[el] += 1;
+      if (!p_.linked[k]) broken[el] += 1;
+    }
+  }
+  for (std::size_t i = 0; i < s.count; ++i) broken[i] = total[i] > 0 ? broken[i] / total[i] : 0;
+  s.fields.emplace_back("damage", std::move(broken));
+  return s;
 }
 
 }  // namespace hca

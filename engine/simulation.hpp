@@ -15,17 +15,23 @@
 #include <string>
 #include <vector>
 
+#include "engine/boundary.hpp"
+#include "engine/laws/drucker_prager.hpp"
+#include "engine/laws/nikolaevskiy.hpp"
+#include "engine/laws/plane_closure.hpp"
 #include "engine/laws/pore_fluid.hpp"
 #include "engine/lattice.hpp"
 #include "engine/material.hpp"
+#include "engine/protocol.hpp"
 #include "engine/scene.hpp"
+#include "engine/snapshot.hpp"
 #include "engine/state.hpp"
 
 namespace hca {
 
 // Which stages a step calls, decided once at set-up (absent physics is absent).
 struct StageList {
-  bool platens = true;        // prescribed platen rows (uniaxial loading)
+  bool boundary_groups = true; // driven boundary groups (the protocol's platens or surfaces)
   bool plasticity = false;    // any material with plasticity = true
   bool fracture = false;      // any breakable pair
   bool pair_damping = false;  // numerics.damping = pair_viscous
@@ -37,6 +43,7 @@ struct StageList {
   bool implicit_filtration = false;
   bool uniform_pairs = false; // every pair has the same constants (one material, equal sizes):
                               // the pair loops read them once instead of per pair
+  bool uniform_materials = false;  // one material: the element loops read its laws once
   int filtration_substeps = 0;
   std::vector<std::string> names() const;
 };
@@ -56,33 +63,60 @@ struct FluidLedger {
 
 struct EnergyLedger {
   double internal_work = 0;  // work of pair forces on relative displacements (stored energy)
-  double external_work = 0;  // work of the platens
+  double external_work = 0;  // work of the boundary drives, x and y
   double damping_work = 0;   // dissipated by damping (positive)
+};
+
+// Set-up choices that are not physics (tests use them to compare the two kernel paths).
+struct SimOptions {
+  bool uniform_fast_path = true;  // false: per-element and per-pair constants even if uniform
+};
+
+// The laws of one material, built once at set-up; element loops read them through the element's
+// material index (or once per loop when the scene has one material).
+struct ElementLaws {
+  law::PlaneStrainClosure strain_closure;
+  law::PlaneStressClosure stress_closure;
+  double many_body_c;           // c = 1 - 2G/(3K)
+  law::PoreFluidElement pore;   // fluid scenes only (zeros when dry)
+  law::Nikolaevskiy plastic;
+  law::DruckerPrager fracture;
+  double pore_pressure_factor;  // b
+  double biot_a;                // a
 };
 
 class Simulation {
  public:
-  explicit Simulation(const Scene& scene);
-  Simulation(const Scene& scene, Lattice lattice);
+  explicit Simulation(const Scene& scene, SimOptions options = {});
+  Simulation(const Scene& scene, Lattice lattice, SimOptions options = {});
+  // With a protocol of the caller's (tests: layouts no scene kind has).
+  Simulation(const Scene& scene, std::unique_ptr<Protocol> protocol, SimOptions options = {});
 
   void step();
 
   // --- stages of a step, in order (model.md 6.7) ---
-  void kick_drift();       // leapfrog: v += F/m dt, x += v dt; platen rows prescribed
+  void kick_drift();       // leapfrog: v += F/m dt, x += v dt; boundary groups driven
   void pair_increments();  // d_r/r, d_l/r of each pair; least-squares sums per element
   void element_strain();   // tr(d eps) by least squares -> d sigma_mean (Hooke, plane closure)
   void pair_stress();      // many-body pair law, contact limits of unlinked pairs; Love sums
-  void love_stress();      // element stress tensors, platen reactions included
+  void love_stress();      // element stress tensors, boundary reactions included
   void plasticity();       // radial return per element, Newton-3 averaging per pair
   void fracture();         // Drucker-Prager per linked pair
   void pair_forces();      // geometry at the new positions; forces, torques, pair damping
   void filtration();       // fluid mass transfer between neighbours and to drained faces
 
-  // --- loading ---
-  // Prescribed y-velocity of the top and bottom platen rows as functions of time (empty: free).
-  std::function<double(double)> top_velocity, bottom_velocity;
-  // Stress mode: traction on the top row (tension positive, Pa) as a function of time.
-  std::function<double(double)> top_traction;
+  // --- boundary groups (engine/boundary.hpp), set up by the protocol ---
+  std::size_t add_group(BoundaryGroup group);  // returns its index; marks its elements
+  BoundaryGroup& group(const std::string& name);  // throws std::out_of_range if absent
+  const std::vector<BoundaryGroup>& groups() const { return groups_; }
+  std::vector<BoundaryGroup>& groups() { return groups_; }
+
+  // --- fluid boundaries ---
+  // Holds the elements' pore pressure at P from now on (a reservoir: they exchange whatever mass
+  // that takes; the ledger counts it). Fluid scenes only. The stresses do not see a jump of the
+  // held pressure (the Biot coupling is incremental): hold the current pressure, or use it on a
+  // rigid skeleton.
+  void hold_pressure(const std::vector<std::uint32_t>& elements, double P_Pa);
 
   // --- access ---
   Elements& elements() { return e_; }
@@ -93,35 +127,41 @@ class Simulation {
   const StageList& stages() const { return stages_; }
   const Scene& scene() const { return scene_; }
   const std::vector<Material>& materials() const { return materials_; }
+  const Material& material_of(std::size_t element) const { return materials_[e_.material[element]]; }
+  Protocol& protocol() { return *protocol_; }
+  const Protocol& protocol() const { return *protocol_; }
   double dt() const { return dt_; }
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
 
   // --- diagnostics ---
-  double platen_velocity_final() const;  // |V| = strain_rate x L0 (m/s)
-  double sigma_yy_platens() const;       // from the platen reactions, tension positive (Pa)
-  double strain_yy() const;              // platen displacement / L0, tension positive
-  double strain_xx_mid() const;          // mid-height row, from its end elements
+  double p_wave_speed() const { return c_p_; }  // of the stiffest material (m/s)
   double kinetic_energy() const;
   const EnergyLedger& energy() const { return energy_; }
   std::int64_t broken_pairs() const { return broken_; }
   bool state_finite() const;
   const FluidLedger& fluid_ledger() const { return fluid_; }
   double total_fluid_mass() const;
-  std::uint32_t centre_element() const { return centre_; }
-  const std::vector<std::uint32_t>& mid_row() const { return mid_row_; }  // sorted by x
+  std::uint32_t centre_element() const { return protocol_->probe_element(); }
   nlohmann::json derived() const;        // dt, sizes, stages, wave speed, ...
+  // The element columns by name (what sweep/fields writes; absent physics absent).
+  FieldSnapshot snapshot(const std::string& label) const;
 
  private:
-  void setup(Lattice lattice);
-  template <bool PlaneStrain, bool Fluid>
+  void setup(Lattice lattice, std::unique_ptr<Protocol> protocol = nullptr);
+  template <bool PlaneStrain, bool Fluid, bool Uniform>
   void element_strain_impl();
+  template <bool Uniform>
+  void plasticity_impl();
+  template <bool Uniform>
+  void fracture_impl();
   template <bool Uniform>
   void pair_stress_impl();
   template <bool Uniform>
   void pair_forces_impl();
   void setup_fluid();
-  law::PoreFluidElement pore_fluid_law() const;
+  law::PoreFluidElement pore_fluid_law(const Material& m) const;
+  const ElementLaws& laws_of(std::size_t element) const { return laws_[e_.material[element]]; }
   void filtration_explicit(int substeps);
   void setup_implicit();
   void filtration_implicit();
@@ -130,22 +170,25 @@ class Simulation {
   double pair_biot_pressure(std::uint32_t i, std::uint32_t j) const;
 
   Scene scene_;
+  SimOptions options_;
   Lattice lattice_;
+  std::unique_ptr<Protocol> protocol_;
   std::vector<Material> materials_;
+  std::vector<ElementLaws> laws_;  // per material
+  std::vector<BoundaryGroup> groups_;
+  struct GroupStep {  // a group's drive in this step, and its sums over its elements
+    double vx, vy, fx_each, fy_each, rx, ry, sum_vx, sum_vy;
+  };
+  std::vector<GroupStep> group_step_;  // one per group (no allocation in the step)
   Elements e_;
   Pairs p_;
   StageList stages_;
   std::vector<std::uint32_t> plastic_elements_, plastic_pairs_;
-  std::vector<std::uint32_t> top_row_, bottom_row_, mid_row_;
   double dt_ = 0, time_ = 0, c_p_ = 0;
-  double platen_arm_ = 0;  // sqrt(3) d / 4
-  double top_displacement_ = 0, bottom_displacement_ = 0;
-  double top_reaction_ = 0, bottom_reaction_ = 0;  // summed platen forces (N)
   std::int64_t steps_ = 0, broken_ = 0;
   EnergyLedger energy_;
   FluidLedger fluid_;
   std::vector<std::uint32_t> boundary_elements_, reservoir_elements_;
-  std::uint32_t centre_ = 0;
   double fluid_dt_bound_ = 0;
   std::vector<double> conductance_sum_;
   struct PairConstants {

@@ -1,10 +1,12 @@
 // The stages of a time step: one loop each over elements or pairs, over the columns they touch.
 // Laws come from engine/laws/; nothing here allocates, and no stage branches on a module per pair.
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
 #include "engine/laws/coulomb_contact.hpp"
 #include "engine/laws/drucker_prager.hpp"
+#include "engine/laws/pair_elastic.hpp"
 #include "engine/laws/nikolaevskiy.hpp"
 #include "engine/laws/plane_closure.hpp"
 #include "engine/laws/pore_fluid.hpp"
@@ -12,23 +14,68 @@
 
 namespace hca {
 
-// Leapfrog kick and drift. Platen rows: y-velocity prescribed (and x held if bonded); the force
-// the platen must exert to impose that motion is their reaction, which enters their Love stress.
+// Leapfrog kick and drift. Elements of a boundary group follow its drive per direction
+// (engine/boundary.hpp): a prescribed or servo velocity, whose reaction (the force the boundary
+// exerts to impose it) enters their Love stress, a traction, or free motion.
 void Simulation::kick_drift() {
   const double dt = dt_;
   const double t_half = time_ + 0.5 * dt;
-  const bool presc_bottom = stages_.platens && bool(bottom_velocity);
-  const bool presc_top = stages_.platens && bool(top_velocity) && !top_traction;
-  const bool traction_top = stages_.platens && bool(top_traction);
-  const double f_top = traction_top ? top_traction(time_) * lattice_.load_width() /
-                                          double(top_row_.size())
-                                    : 0.0;
-  double top_vy_sum = 0;
-  const double v_bottom = presc_bottom ? bottom_velocity(t_half) : 0.0;
-  const double v_top = presc_top ? top_velocity(t_half) : 0.0;
-  const bool bonded = scene_.loading.bonded_platens;
   const double alpha = stages_.local_damping ? scene_.numerics.damping_ratio : 0.0;
-  double top_sum = 0, bottom_sum = 0, ext_power = 0;
+  double ext_power = 0;
+
+  // each group's drive of this step, once
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const BoundaryGroup& G = groups_[g];
+    GroupStep& s = group_step_[g];
+    s = GroupStep{};
+    const double n = double(G.elements.size());
+    auto axis = [&](const AxisDrive& d, double& v, double& f_each, bool y) {
+      switch (d.kind) {
+        case DriveKind::velocity: v = d.of_time(t_half); break;
+        case DriveKind::traction: f_each = d.of_time(time_) * G.load_width_m / n; break;
+        case DriveKind::servo: {
+          // v = G (q w + F_sample), F_sample = the sample's pair forces on the group (last step)
+          double f_sample = 0;
+          for (const auto i : G.elements) f_sample += y ? e_.force[i].fy : e_.force[i].fx;
+          v = G.servo_gain_m_s_N * (d.of_time(time_) * G.load_width_m + f_sample);
+          break;
+        }
+        case DriveKind::free: break;
+      }
+    };
+    axis(G.x, s.vx, s.fx_each, false);
+    axis(G.y, s.vy, s.fy_each, true);
+  }
+  // one direction of one element of a group: returns the drive's power
+  auto drive = [dt](DriveKind kind, double v_drive, double f_each, double m, double f, double& v,
+                    double& boundary_f, double& reaction, double& v_sum) {
+    double power = 0;
+    switch (kind) {
+      case DriveKind::free:
+        v += f / m * dt;
+        boundary_f = 0;
+        break;
+      case DriveKind::traction: {
+        const double v_old = v;
+        v += (f + f_each) / m * dt;
+        boundary_f = f_each;
+        reaction += f_each;
+        power = f_each * 0.5 * (v_old + v);
+        break;
+      }
+      case DriveKind::velocity:
+      case DriveKind::servo: {
+        const double r = m * (v_drive - v) / dt - f;
+        power = r * 0.5 * (v_drive + v);
+        boundary_f = r;
+        reaction += r;
+        v = v_drive;
+        break;
+      }
+    }
+    v_sum += v;
+    return power;
+  };
 
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {
@@ -40,36 +87,15 @@ void Simulation::kick_drift() {
       tq -= alpha * std::abs(tq) * sign(e_.omega[i]);
     }
     const double m = e_.mass[i];
-    const double vy_old = e_.vy[i];
-    const auto role = Role(e_.role[i]);
-    if (traction_top && role == Role::top_platen) {  // the load acts on the row's top faces
-      fy += f_top;
-      e_.platen_fy[i] = f_top;
-      top_sum += f_top;
-    }
-    const bool presc = (role == Role::top_platen && presc_top) ||
-                       (role == Role::bottom_platen && presc_bottom);
-    if (!presc) {
+    const auto g = e_.group[i];
+    if (g == kNoGroup) {
       e_.vx[i] += fx / m * dt;
       e_.vy[i] += fy / m * dt;
     } else {
-      const double vy_new = role == Role::top_platen ? v_top : v_bottom;
-      const double ry = m * (vy_new - e_.vy[i]) / dt - fy;
-      double rx = 0, vx_new = e_.vx[i] + fx / m * dt;
-      if (bonded) {
-        vx_new = 0;
-        rx = m * (0 - e_.vx[i]) / dt - fx;
-      }
-      ext_power += ry * 0.5 * (vy_new + e_.vy[i]) + rx * 0.5 * (vx_new + e_.vx[i]);
-      e_.platen_fx[i] = rx;
-      e_.platen_fy[i] = ry;
-      (role == Role::top_platen ? top_sum : bottom_sum) += ry;
-      e_.vx[i] = vx_new;
-      e_.vy[i] = vy_new;
-    }
-    if (traction_top && role == Role::top_platen) {
-      top_vy_sum += e_.vy[i];
-      ext_power += f_top * 0.5 * (vy_old + e_.vy[i]);
+      const BoundaryGroup& G = groups_[g];
+      GroupStep& s = group_step_[g];
+      ext_power += drive(G.y.kind, s.vy, s.fy_each, m, fy, e_.vy[i], e_.boundary_fy[i], s.ry, s.sum_vy);
+      ext_power += drive(G.x.kind, s.vx, s.fx_each, m, fx, e_.vx[i], e_.boundary_fx[i], s.rx, s.sum_vx);
     }
     e_.omega[i] += tq / e_.inertia[i] * dt;
     e_.x[i] += e_.vx[i] * dt;
@@ -78,17 +104,22 @@ void Simulation::kick_drift() {
     e_.force[i] = ForceSums{};
     e_.lsq[i] = LeastSquaresSums{};
   }
-  if (presc_top) {
-    top_reaction_ = top_sum;
-    top_displacement_ += v_top * dt;
-  }
-  if (traction_top) {
-    top_reaction_ = top_sum;
-    top_displacement_ += top_vy_sum / double(top_row_.size()) * dt;
-  }
-  if (presc_bottom) {
-    bottom_reaction_ = bottom_sum;
-    bottom_displacement_ += v_bottom * dt;
+  // each group's reactions, displacements and work
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    BoundaryGroup& G = groups_[g];
+    const GroupStep& s = group_step_[g];
+    const double n = double(G.elements.size());
+    auto advance = [&](const AxisDrive& d, double v, double r, double v_sum, double& reaction,
+                       double& displacement, double& velocity) {
+      const bool moved_as_one = d.kind == DriveKind::velocity || d.kind == DriveKind::servo;
+      reaction = r;
+      velocity = moved_as_one ? v : v_sum / n;
+      displacement += velocity * dt;
+    };
+    advance(G.x, s.vx, s.rx, s.sum_vx, G.reaction_x_N, G.displacement_x_m, G.velocity_x_m_s);
+    advance(G.y, s.vy, s.ry, s.sum_vy, G.reaction_y_N, G.displacement_y_m, G.velocity_y_m_s);
+    G.work_x_J += G.reaction_x_N * G.velocity_x_m_s * dt;
+    G.work_y_J += G.reaction_y_N * G.velocity_y_m_s * dt;
   }
   energy_.external_work += ext_power * dt;
 }
@@ -129,17 +160,14 @@ void Simulation::pair_increments() {
 // many-body drive D from Hooke's law with the plane closure (model.md 11.1). With pore fluid the
 // element's pressure change dP at fixed fluid mass is solved together with its mean stress and
 // pore volume (laws/pore_fluid.hpp); it also carries the mass that filtration moved since.
-template <bool PlaneStrain, bool Fluid>
+template <bool PlaneStrain, bool Fluid, bool Uniform>
 void Simulation::element_strain_impl() {
-  const Material& mat = materials_[0];
-  const law::PlaneStrainClosure strain_closure(mat);
-  const law::PlaneStressClosure stress_closure(mat);
-  const double c = mat.many_body_c;
-  law::PoreFluidElement pf{};
+  const ElementLaws uniform = laws_[0];  // the uniform path reads the one material's laws once
   std::int64_t floored = 0;
-  if constexpr (Fluid) pf = pore_fluid_law();
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {
+    const ElementLaws& L = Uniform ? uniform : laws_of(i);
+    const double c = L.many_body_c;
     const auto& l = e_.lsq[i];
     const double bxx = l.b_xx, bxy = l.b_xy, byy = l.b_yy;
     const double det = bxx * byy - bxy * bxy;
@@ -148,9 +176,10 @@ void Simulation::element_strain_impl() {
       // (A B^-1)_xx + (A B^-1)_yy with B^-1 = [byy -bxy; -bxy bxx] / det
       tr2 = (l.a_xx * byy - l.a_xy * bxy - l.a_yx * bxy + l.a_yy * bxx) / det;
     }
-    double dm = PlaneStrain ? strain_closure.d_mean(tr2) : stress_closure.d_mean(tr2);
+    double dm = PlaneStrain ? L.strain_closure.d_mean(tr2) : L.stress_closure.d_mean(tr2);
     double drive = c * dm;
     if constexpr (Fluid) {
+      const law::PoreFluidElement& pf = L.pore;
       const double V = e_.volume[i];
       const double phi = e_.pore_volume[i] / V;
       double dP = 0;
@@ -188,19 +217,24 @@ void Simulation::element_strain_impl() {
     fluid_.ever_floored += floored;
   }
 }
-template void Simulation::element_strain_impl<true, true>();
-template void Simulation::element_strain_impl<true, false>();
-template void Simulation::element_strain_impl<false, true>();
-template void Simulation::element_strain_impl<false, false>();
+template void Simulation::element_strain_impl<true, true, true>();
+template void Simulation::element_strain_impl<true, false, true>();
+template void Simulation::element_strain_impl<false, true, true>();
+template void Simulation::element_strain_impl<false, false, true>();
+template void Simulation::element_strain_impl<true, true, false>();
+template void Simulation::element_strain_impl<true, false, false>();
+template void Simulation::element_strain_impl<false, true, false>();
+template void Simulation::element_strain_impl<false, false, false>();
 
 // Many-body pair law (laws/pair_elastic.hpp); unlinked pairs keep compression only, with Coulomb
 // friction; the pair's share of the Love average q S (sigma n n + tau n t) / V goes to both
 // elements (equal q, so the same share).
-// a (P - P0) of a pair's mean pore pressure: the Biot part of its normal stress (0 when dry)
+// a (P - P0) of a pair's mean pore pressure: the Biot part of its normal stress (0 when dry);
+// the pair's a is the mean of its elements' (exactly a for one material)
 double Simulation::pair_biot_pressure(std::uint32_t i, std::uint32_t j) const {
   if (!stages_.fluid) return 0.0;
-  return materials_[0].biot_a *
-         (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - scene_.fluid->initial_pressure_Pa);
+  const double a = 0.5 * (laws_of(i).biot_a + laws_of(j).biot_a);
+  return a * (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - scene_.fluid->initial_pressure_Pa);
 }
 
 void Simulation::pair_stress() {
@@ -215,17 +249,17 @@ void Simulation::pair_stress_impl() {
   double work = 0;
   for (std::size_t k = 0; k < P; ++k) {
     const auto i = p_.i[k], j = p_.j[k];
-    const double stiffness = Uniform ? u.stiffness : p_.stiffness[k];
-    const double mb_i = Uniform ? u.mb_i : p_.mb_i[k], mb_j = Uniform ? u.mb_j : p_.mb_j[k];
+    const law::PairElastic law = Uniform ? law::PairElastic{u.stiffness, u.mb_i, u.mb_j}
+                                         : law::PairElastic{p_.stiffness[k], p_.mb_i[k], p_.mb_j[k]};
     const double s0 = p_.sigma[k], t0 = p_.tau[k];
     const double dr_r = p_.dr_r[k], dl_r = p_.dl_r[k];
-    double s = s0 + stiffness * dr_r + mb_i * e_.dsigma_mean[i] +
-               mb_j * e_.dsigma_mean[j];  // drives D_i, D_j of element_strain
-    double t = t0 + stiffness * dl_r;
+    // drives D_i, D_j of element_strain
+    double s = law.sigma_after(s0, dr_r, e_.dsigma_mean[i], e_.dsigma_mean[j]);
+    double t = law.tau_after(t0, dl_r);
     if (!p_.linked[k]) {
       const double aP = pair_biot_pressure(i, j);
-      law::CoulombContact{p_.friction[k]}.limit(s, t, aP);
-      p_.contact[k] = (s + aP < 0) ? 1 : 0;
+      const auto rule = law::PostFailure(p_.post_failure[k]);
+      p_.contact[k] = law::CoulombContact{p_.friction[k]}.apply(rule, s, t, aP) ? 1 : 0;
     }
     p_.sigma[k] = s;
     p_.tau[k] = t;
@@ -247,7 +281,7 @@ void Simulation::pair_stress_impl() {
   energy_.internal_work += work;
 }
 
-// Love stress of the platen rows includes the platen reaction acting at the arm sqrt(3) d / 4
+// Love stress of a boundary group's elements includes the boundary reaction acting at the arm sqrt(3) d / 4
 // (model.md 11.4): sigma_ab += arm_a F_b / V, symmetrised.
 void Simulation::love_stress() {
   const std::size_t N = e_.size();
@@ -256,12 +290,13 @@ void Simulation::love_stress() {
     e_.syy[i] = e_.love[i].yy;
     e_.sxy[i] = e_.love[i].xy;
   }
-  if (!stages_.platens) return;
-  for (const auto* row : {&top_row_, &bottom_row_}) {
-    const double arm = row == &top_row_ ? platen_arm_ : -platen_arm_;
-    for (const auto i : *row) {
-      e_.syy[i] += arm * e_.platen_fy[i] / e_.volume[i];
-      e_.sxy[i] += 0.5 * arm * e_.platen_fx[i] / e_.volume[i];
+  if (!stages_.boundary_groups) return;
+  for (const auto& g : groups_) {
+    const double arm = g.love_arm_m;
+    if (arm == 0) continue;
+    for (const auto i : g.elements) {
+      e_.syy[i] += arm * e_.boundary_fy[i] / e_.volume[i];
+      e_.sxy[i] += 0.5 * arm * e_.boundary_fx[i] / e_.volume[i];
     }
   }
 }
@@ -270,12 +305,19 @@ void Simulation::love_stress() {
 // takes the q-weighted (here: arithmetic) mean of the two elements' scaled values (Newton 3,
 // model.md 4.4).
 void Simulation::plasticity() {
-  const Material& m = materials_[0];
-  const law::Nikolaevskiy rule{m.shear_modulus_Pa, m.bulk_modulus_Pa, m.internal_friction,
-                               m.dilatancy, m.yield_stress_Pa};
+  if (stages_.uniform_materials) plasticity_impl<true>();
+  else plasticity_impl<false>();
+}
+
+template <bool Uniform>
+void Simulation::plasticity_impl() {
+  const ElementLaws uniform = laws_[0];
   const bool strain = stages_.plane_strain, fluid = stages_.fluid;
-  const double b = m.pore_pressure_factor, P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
+  const double P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
   for (const auto i : plastic_elements_) {
+    const ElementLaws& L = Uniform ? uniform : laws_of(i);
+    const law::Nikolaevskiy& rule = L.plastic;
+    const double b = L.pore_pressure_factor;
     const double szz = strain ? e_.szz[i] : 0.0;
     const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], szz, e_.sxy[i]);
     const double tau = inv.eq_Pa / std::sqrt(3.0);
@@ -293,7 +335,11 @@ void Simulation::plasticity() {
     if (strain) e_.szz[i] = (e_.szz[i] - mt) * M + mf;
     e_.gamma_p[i] += r.d_gamma_p;
     e_.theta_p[i] += r.d_theta_p;
-    if (fluid) e_.pore_volume[i] += e_.volume[i] * r.d_theta_p;  // dilatancy opens pores
+    if (fluid) {  // the pore-volume rule on the returned state, and the dilatancy
+      const double dv = L.pore.dv_pore_return(e_.volume[i], mf - mt, r.d_theta_p);
+      e_.pore_volume[i] = std::max(law::PoreFluidElement::v_pore_min(e_.volume[i]),
+                                   e_.pore_volume[i] + dv);
+    }
   }
   for (const auto k : plastic_pairs_) {
     const auto i = p_.i[k], j = p_.j[k];
@@ -308,46 +354,58 @@ void Simulation::plasticity() {
     e_.ret_mean_tr[i] = e_.ret_mean_fin[i] = 0;
   }
 }
+template void Simulation::plasticity_impl<true>();
+template void Simulation::plasticity_impl<false>();
 
 // Drucker-Prager per linked pair on the stress interpolated to the contact point (equal q: the
 // mean of the two element tensors); a broken pair keeps only compression and friction.
 void Simulation::fracture() {
+  if (stages_.uniform_materials) fracture_impl<true>();
+  else fracture_impl<false>();
+}
+
+template <bool Uniform>
+void Simulation::fracture_impl() {
+  const ElementLaws uniform = laws_[0];
   const bool strain = stages_.plane_strain, fluid = stages_.fluid;
-  const double b = materials_[0].pore_pressure_factor;
   const double P0 = fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
   // sigma_DP is convex in (stress, P), so a pair's value on the mean of its two elements' states
-  // is at most the larger of the elements' own values: pairs of two elements below the pair's
-  // strength cannot break and are skipped after one comparison (one material: one lambda)
-  assert(materials_.size() == 1);
-  const law::DruckerPrager element_dp{materials_[0].strength_ratio};
+  // is at most the larger of the elements' own values when both have the pair's lambda and b (one
+  // material): such pairs of two elements below the pair's strength cannot break and are skipped
+  // after one comparison; pairs between two materials are always evaluated
   const std::size_t N = e_.size(), P = p_.size();
   for (std::size_t i = 0; i < N; ++i) {
+    const ElementLaws& L = Uniform ? uniform : laws_of(i);
     const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], strain ? e_.szz[i] : 0.0,
                                                e_.sxy[i]);
-    const double bP = fluid ? b * (e_.pore_pressure[i] - P0) : 0.0;
-    e_.dp_stress[i] = element_dp.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
+    const double bP = fluid ? L.pore_pressure_factor * (e_.pore_pressure[i] - P0) : 0.0;
+    e_.dp_stress[i] = L.fracture.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
   }
   for (std::size_t k = 0; k < P; ++k) {
     if (!p_.linked[k] || !p_.breakable[k]) continue;
     const auto i = p_.i[k], j = p_.j[k];
-    if (std::max(e_.dp_stress[i], e_.dp_stress[j]) < (1 - 1e-12) * p_.strength[k]) continue;
+    const bool same = Uniform || e_.material[i] == e_.material[j];
+    if (same && std::max(e_.dp_stress[i], e_.dp_stress[j]) < (1 - 1e-12) * p_.strength[k]) continue;
     const double szz = strain ? 0.5 * (e_.szz[i] + e_.szz[j]) : 0.0;
     const auto inv = law::StressInvariants::of(0.5 * (e_.sxx[i] + e_.sxx[j]),
                                                0.5 * (e_.syy[i] + e_.syy[j]), szz,
                                                0.5 * (e_.sxy[i] + e_.sxy[j]));
-    const double bP =
-        fluid ? b * (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0) : 0.0;
+    const double b = Uniform ? uniform.pore_pressure_factor
+                             : 0.5 * (laws_of(i).pore_pressure_factor + laws_of(j).pore_pressure_factor);
+    const double bP = fluid ? b * (0.5 * (e_.pore_pressure[i] + e_.pore_pressure[j]) - P0) : 0.0;
     const double dp =
         law::DruckerPrager{p_.strength_ratio[k]}.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
     if (dp >= p_.strength[k]) {
       p_.linked[k] = 0;
       ++broken_;
       const double aP = pair_biot_pressure(i, j);
-      law::CoulombContact{p_.friction[k]}.limit(p_.sigma[k], p_.tau[k], aP);
-      p_.contact[k] = (p_.sigma[k] + aP < 0) ? 1 : 0;
+      const auto rule = law::PostFailure(p_.post_failure[k]);
+      p_.contact[k] = law::CoulombContact{p_.friction[k]}.apply(rule, p_.sigma[k], p_.tau[k], aP) ? 1 : 0;
     }
   }
 }
+template void Simulation::fracture_impl<true>();
+template void Simulation::fracture_impl<false>();
 
 // Geometry at the new positions, then the pair forces F = S (sigma n + tau t) (+ viscous pair
 // damping on the relative velocity), equal and opposite on i and j, and torques q S tau on both.

@@ -6,9 +6,6 @@
 
 namespace hca {
 
-// Role of an element with respect to the loading boundary.
-enum class Role : std::uint8_t { interior = 0, bottom_platen = 1, top_platen = 2 };
-
 struct LeastSquaresSums {
   double a_xx, a_xy, a_yx, a_yy, b_xx, b_xy, b_yy, unused;
 };
@@ -31,7 +28,7 @@ struct Elements {
   std::vector<LoveSums> love;
   // inertia and geometry (fixed)
   std::vector<double> mass, inertia, volume;       // kg, kg·m², m³ (cell area × 1 m)
-  std::vector<std::uint8_t> role;                  // Role
+  std::vector<std::uint8_t> group;                 // boundary group (kNoGroup: none)
   std::vector<std::uint16_t> material;             // index into Simulation::materials
   // least-squares sums of the step, A = Σ Δu⊗r and B = Σ r⊗r, one cache line per element (a
   // scratch column written by every pair of the element: packing it halves the step's cost)
@@ -42,8 +39,8 @@ struct Elements {
   std::vector<double> sxx, syy, sxy, szz;
   // Drucker-Prager equivalent stress of the element (Pa), a bound for its pairs' check
   std::vector<double> dp_stress;
-  // platen reaction on platen-row elements (N), entering their Love stress
-  std::vector<double> platen_fx, platen_fy;
+  // boundary reaction on elements of driven groups (N), entering their Love stress
+  std::vector<double> boundary_fx, boundary_fy;
   // plasticity (only with a plastic material): accumulated plastic shear and volume strain,
   // and this step's return (scale M, trial and final mean stress)
   std::vector<double> gamma_p, theta_p, ret_m, ret_mean_tr, ret_mean_fin;
@@ -54,6 +51,7 @@ struct Elements {
   std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied;
   std::vector<double> boundary_conductance, storage, fluid_dm, density;
   std::vector<double> permeability;  // k of the element (m²); pairs use the harmonic mean
+  std::vector<double> hold_pressure;  // the pressure a reservoir element is held at (Pa)
   std::vector<std::uint8_t> reservoir, floored;
 
   std::size_t size() const { return x.size(); }
@@ -72,6 +70,7 @@ struct Pairs {
   std::vector<double> damping;      // viscous coefficient (N·s/m), 0 if undamped
   std::vector<std::uint8_t> linked; // 1 linked (bonded), 0 unlinked (contact only)
   std::vector<std::uint8_t> breakable;
+  std::vector<std::uint8_t> post_failure;  // law::PostFailure of the pair (breakable pairs)
   std::vector<std::uint8_t> contact; // 1 if the skeleton transmits force: linked, or unlinked with
                                      // compressive effective normal stress
   // state: specific normal and tangential force (Pa), tension positive

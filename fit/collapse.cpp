@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/laws/c_solid.hpp"
 #include "fit/error.hpp"
 #include "fit/laws.hpp"
 
@@ -24,6 +25,8 @@ struct Reading {
 };
 // eq. 12, best reading: C_elast = E a phi0^(2/3) / K, C_strength = b / sqrt(sigma_c)           [Pa^-1/2]
 // eq. 12, alternative:  C_elast = E^2 a / (phi0 K^3), C_strength = b sqrt(sigma_c)             [Pa^-1/2]
+// K is the paper's modulus, 3 x the true bulk modulus (engine/laws/c_solid.hpp: one convention
+// for the engine's c_solid_* outcomes and this fitter).
 const std::array<Reading, 2> kReadings = {{
     {"elast_strength", "E a phi0^(2/3) / K * b / sqrt(sigma_c)", {1.0, 1.0, 2.0 / 3.0, -1.0, 1.0, -0.5}},
     {"alternative", "E^2 a / (phi0 K^3) * b sqrt(sigma_c)", {2.0, 1.0, -1.0, -3.0, 1.0, 0.5}},
@@ -95,7 +98,8 @@ CollapseResult collapse(const Table& t, const CollapseOptions& o) {
     std::vector<double> lnA;
     std::size_t dropped = 0;
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
-        const std::array<double, kNz> z = {E[i], a[i], phi[i], K[i], b[i], sc[i]};
+        const std::array<double, kNz> z = {E[i], a[i], phi[i], law::CSolid::seed_bulk_modulus(K[i]),
+                                            b[i], sc[i]};
         std::string bad;
         for (std::size_t j = 0; j < kNz && bad.empty(); ++j)
             if (!(std::isfinite(z[j]) && z[j] > 0.0))

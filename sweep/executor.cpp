@@ -63,8 +63,8 @@ TaskResult execute(const Study& st, const Point& point, const Task& task,
     RunOptions opt;
     if (st.fields) {
       opt.snapshot_strains = st.snapshot_strains;
-      opt.on_snapshot = [&snaps](const Simulation& sim, const std::string& label) {
-        snaps.push_back(capture(sim, label));
+      opt.on_snapshot = [&snaps](FieldSnapshot snap) {
+        snaps.push_back(std::move(snap));
       };
     }
     RunResult res = run_scene(point.scene, opt);

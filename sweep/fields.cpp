@@ -8,7 +8,6 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "engine/simulation.hpp"
 
 namespace hca::sweep {
 
@@ -17,15 +16,6 @@ namespace {
 std::mutex& hdf5_mutex() {  // the HDF5 library may be built without thread safety
   static std::mutex m;
   return m;
-}
-
-void add_optional_columns(const Elements& e, Snapshot& s) {
-  // columns of absent physics are empty: plane stress has no szz, a dry scene no fluid
-  if (e.szz.size() == s.count) s.fields.emplace_back("szz", e.szz);
-  if (e.pore_pressure.size() == s.count) {
-    s.fields.emplace_back("pore_pressure", e.pore_pressure);
-    s.fields.emplace_back("desaturated", std::vector<double>(e.floored.begin(), e.floored.end()));
-  }
 }
 
 struct H5 {  // closes an HDF5 handle with its close function
@@ -75,39 +65,6 @@ void attr_string(hid_t obj, const std::string& name, const std::string& v) {
 }
 
 }  // namespace
-
-Snapshot capture(const Simulation& sim, const std::string& label) {
-  const Elements& e = sim.elements();
-  const Pairs& p = sim.pairs();
-  Snapshot s;
-  s.label = label;
-  s.time_s = sim.time();
-  s.step = sim.steps();
-  s.axial_strain = double(sim.scene().loading.sign) * sim.strain_yy();
-  s.count = e.size();
-  s.xy.resize(2 * s.count);
-  for (std::size_t i = 0; i < s.count; ++i) {
-    s.xy[2 * i] = e.x[i];
-    s.xy[2 * i + 1] = e.y[i];
-  }
-  s.fields.emplace_back("radius", std::vector<double>(s.count, sim.lattice().d / 2));
-  s.fields.emplace_back("vx", e.vx);
-  s.fields.emplace_back("vy", e.vy);
-  s.fields.emplace_back("sxx", e.sxx);
-  s.fields.emplace_back("syy", e.syy);
-  s.fields.emplace_back("sxy", e.sxy);
-  add_optional_columns(e, s);
-  std::vector<double> total(s.count, 0), broken(s.count, 0);
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    for (std::uint32_t el : {p.i[k], p.j[k]}) {
-      total[el] += 1;
-      if (!p.linked[k]) broken[el] += 1;
-    }
-  }
-  for (std::size_t i = 0; i < s.count; ++i) broken[i] = total[i] > 0 ? broken[i] / total[i] : 0;
-  s.fields.emplace_back("damage", std::move(broken));
-  return s;
-}
 
 std::string xdmf_text(const std::string& h5_name, const std::vector<Snapshot>& snaps) {
   std::string x =
@@ -163,7 +120,7 @@ void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& 
       check(g.id, "create a snapshot group");
       attr_string(g.id, "label", s.label);
       attr_double(g.id, "time_s", s.time_s);
-      attr_double(g.id, "axial_strain", s.axial_strain);
+      attr_double(g.id, "axial_strain", s.strain);
       attr_int(g.id, "step", s.step);
       attr_int(g.id, "count", std::int64_t(s.count));
       write_array(g.id, "xy", s.xy.data(), s.count, 2);

@@ -10,23 +10,12 @@
 #include <vector>
 
 #include "engine/run.hpp"
-
-namespace hca {
-class Simulation;
-}
+#include "engine/snapshot.hpp"
 
 namespace hca::sweep {
 
-struct Snapshot {
-  std::string label;  // "strain_0.001", ..., "end"
-  double time_s = 0, axial_strain = 0;
-  std::int64_t step = 0;
-  std::size_t count = 0;                              // elements
-  std::vector<double> xy;                             // count x 2
-  std::vector<std::pair<std::string, std::vector<double>>> fields;  // name -> count values
-};
-
-Snapshot capture(const Simulation& sim, const std::string& label);
+// A snapshot of a run's element columns by name (the engine exports it: Simulation::snapshot).
+using Snapshot = FieldSnapshot;
 
 // Writes `h5` (and `h5` with extension .xmf) atomically. `attrs`: string/number root attributes.
 // `profiles`: the run's probe profiles (engine RunResult::profiles), under /profiles/NNNN.

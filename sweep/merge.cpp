@@ -18,7 +18,7 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
   { Store check_inputs_readable(inputs.front(), Store::Mode::read); }
   Store dst(out, Store::Mode::write);
   const std::string rank =
-      "CASE {0}.status WHEN 'ok' THEN 3 WHEN 'max_strain' THEN 3 WHEN 'max_steps' THEN 3 "
+      "CASE {0}.status WHEN 'ok' THEN 3 WHEN 'max_strain' THEN 3 WHEN 'max_steps' THEN 3 WHEN 'max_time' THEN 3 "
       "WHEN 'timeout' THEN 2 WHEN 'unstable' THEN 2 WHEN 'error' THEN 2 WHEN 'running' THEN 1 ELSE 0 END";
   for (const auto& in : inputs) {
     { Store src_check(in, Store::Mode::read); }  // schema version check

@@ -27,7 +27,9 @@ struct TaskResult {
 };
 
 // Finished runs are skipped on resume; failed runs too unless --rerun-failed.
-inline bool is_finished(const std::string& s) { return s == "ok" || s == "max_strain" || s == "max_steps"; }
+inline bool is_finished(const std::string& s) {
+  return s == "ok" || s == "max_strain" || s == "max_steps" || s == "max_time";
+}
 inline bool is_failed(const std::string& s) { return s == "timeout" || s == "unstable" || s == "error"; }
 
 nlohmann::json to_json(const TaskResult& r);

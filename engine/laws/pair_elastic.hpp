@@ -24,6 +24,12 @@ struct PairElastic {
     return k_Pa * dr_r + w_i * drive_i + w_j * drive_j;
   }
   double d_tau(double dl_r) const { return k_Pa * dl_r; }
+  // The stresses after the step, sigma0 + d sigma and tau0 + d tau (the pair loop's form: summed
+  // left to right, so a stored state advances by exactly these operations).
+  double sigma_after(double sigma0, double dr_r, double drive_i, double drive_j) const {
+    return sigma0 + k_Pa * dr_r + w_i * drive_i + w_j * drive_j;
+  }
+  double tau_after(double tau0, double dl_r) const { return tau0 + k_Pa * dl_r; }
 };
 
 }  // namespace hca::law

@@ -41,6 +41,17 @@ struct PoreFluidElement {
     return volume * (a * dtheta + (a - phi) / Ks_Pa * dP);
   }
   double d_mean(double tr2, double dP) const { return K_eff_Pa * tr2 - beta_eff * a * dP; }
+  // Pore-volume change of a plastic return at fixed total strain and pressure (model.md 4.3, 6.1):
+  // the rule sees the returned state, i.e. the return's change of the mean stress d_mean_ret, and
+  // the dilatancy opens the pores by d theta_p:
+  //   rule "stress":  dV/V = (1/K - 1/Ks) d_mean_ret + d theta_p
+  //   rule "biot":    dV/V = a d theta_e + d theta_p,  d theta_e = d_mean_ret / K (elastic)
+  // In plane strain d_mean_ret = -Lambda K d gamma_p = -K d theta_p, so both give
+  // (1 - a) d theta_p (a/K = 1/K - 1/Ks): the skeleton's dilatancy less the grains' share.
+  double dv_pore_return(double volume, double d_mean_ret, double d_theta_p) const {
+    if (!biot_rule) return volume * ((1 / K_Pa - 1 / Ks_Pa) * d_mean_ret + d_theta_p);
+    return volume * (a * d_mean_ret / K_Pa + d_theta_p);
+  }
   double drive(double c, double dmean, double dP) const {
     return c * dmean - 2 * G_Pa / (3 * K_Pa) * a * dP;
   }

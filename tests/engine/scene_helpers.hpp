@@ -7,7 +7,18 @@
 
 #include "engine/params.hpp"
 #include "engine/scene.hpp"
+#include "engine/protocols/uniaxial.hpp"
 #include "engine/simulation.hpp"
+
+namespace hca {
+// The uniaxial protocol's tension-positive readings (the engine tests' view of a sample).
+inline const UniaxialProtocol& uniaxial(const Simulation& sim) {
+  return dynamic_cast<const UniaxialProtocol&>(sim.protocol());
+}
+inline double strain_yy(const Simulation& sim) { return uniaxial(sim).strain_yy(sim); }
+inline double sigma_yy_platens(const Simulation& sim) { return uniaxial(sim).sigma_yy(sim); }
+inline double strain_xx_mid(const Simulation& sim) { return uniaxial(sim).strain_xx_mid(sim); }
+}  // namespace hca
 
 namespace hca::test {
 
@@ -25,12 +36,12 @@ struct Curve {
 inline Curve load_to(Simulation& sim, double strain, int every = 10) {
   Curve c;
   const double s = sim.scene().loading.sign;
-  while (s * sim.strain_yy() < strain) {
+  while (s * strain_yy(sim) < strain) {
     sim.step();
     if (sim.steps() % every == 0) {
-      c.strain.push_back(s * sim.strain_yy());
-      c.stress.push_back(s * sim.sigma_yy_platens());
-      c.lateral.push_back(sim.strain_xx_mid());
+      c.strain.push_back(s * strain_yy(sim));
+      c.stress.push_back(s * sigma_yy_platens(sim));
+      c.lateral.push_back(strain_xx_mid(sim));
     }
   }
   return c;

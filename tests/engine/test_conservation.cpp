@@ -32,8 +32,8 @@ void shake(Simulation& sim, std::uint64_t seed, double amplitude) {
 // magnitudes: rounding of ~1e4 terms).
 TEST(Conservation, NewtonThirdLawOnEveryPair) {
   Simulation sim(free_scene("pair_viscous"));
-  sim.top_velocity = nullptr;
-  sim.bottom_velocity = nullptr;
+  sim.group("top").y = AxisDrive::free_motion();
+  sim.group("bottom").y = AxisDrive::free_motion();
   shake(sim, 7, 0.05);
   for (int s = 0; s < 50; ++s) sim.step();
   const auto& e = sim.elements();
@@ -59,8 +59,8 @@ TEST(Conservation, NewtonThirdLawOnEveryPair) {
 // scheme of model.md 11.1 grew by 1e9 and would break both at once.
 TEST(Conservation, UndampedEnergyDriftBounded) {
   Simulation sim(free_scene());
-  sim.top_velocity = nullptr;
-  sim.bottom_velocity = nullptr;
+  sim.group("top").y = AxisDrive::free_motion();
+  sim.group("bottom").y = AxisDrive::free_motion();
   shake(sim, 11, 0.01);
   // Leapfrog velocities live at half steps: the kinetic energy at step n uses the mean of the
   // velocities before and after the kick of step n, the stored work is the one up to step n.
@@ -113,10 +113,10 @@ TEST(Conservation, ResultsIndependentOfElementOrder) {
   shuffle_elements(shuffled, 42);
   Simulation a(s, ordered), b(s, shuffled);
   double peak_a = 0, peak_b = 0, worst = 0;
-  for (int k = 0; k < 200000 && (a.broken_pairs() == 0 || -a.sigma_yy_platens() > 0.5 * peak_a); ++k) {
+  for (int k = 0; k < 200000 && (a.broken_pairs() == 0 || -sigma_yy_platens(a) > 0.5 * peak_a); ++k) {
     a.step();
     b.step();
-    const double sa = -a.sigma_yy_platens(), sb = -b.sigma_yy_platens();
+    const double sa = -sigma_yy_platens(a), sb = -sigma_yy_platens(b);
     peak_a = std::max(peak_a, sa);
     peak_b = std::max(peak_b, sb);
     if (a.broken_pairs() == 0 && sa > 1e6) worst = std::max(worst, std::abs(sa - sb) / sa);

@@ -33,6 +33,15 @@ TEST(PairElastic, EqualMaterialsSplitEvenly) {
   EXPECT_DOUBLE_EQ(law.d_tau(2e-4), 2e6);
 }
 
+TEST(PairElastic, StressAfterTheStepIsTheStartPlusTheIncrement) {
+  // the form the pair loop calls: sigma0 + k dr/r + w_i D_i + w_j D_j, tau0 + k dl/r
+  const auto law = law::PairElastic::between(5e9, 5e9);  // k = 10 GPa, w = 1/2
+  EXPECT_NEAR(law.sigma_after(-3e6, 1e-4, 2e6, 4e6), -3e6 + 1e6 + 1e6 + 2e6, 1e-6);
+  EXPECT_NEAR(law.tau_after(1e6, -2e-4), 1e6 - 2e6, 1e-6);
+  const auto un = law::PairElastic::between(4e9, 8e9);  // k = 2 (8)(16)/24 = 32/3 GPa, w_i = 2/3
+  EXPECT_NEAR(un.sigma_after(0, 3e-4, 3e6, -6e6), 32.0e9 / 3 * 3e-4 + 2e6 - 2e6, 1e-6);
+}
+
 TEST(PairElastic, UnequalMaterialsKeepNewtonThree) {
   // Solve the 2x2 split by hand: q(de_i + de_j) = dr with q = r/2, 2G_i de_i + c_i m_i = 2G_j de_j
   // + c_j m_j; both sides must give the returned d sigma.

@@ -18,8 +18,8 @@ void patch_test(const std::string& plane, bool periodic) {
                                       std::string("sample.periodic_x=") + (periodic ? "true" : "false"),
                                       "numerics.damping=none"});
   Simulation sim(scene);
-  sim.top_velocity = nullptr;  // free boundaries: the strain is imposed on every element
-  sim.bottom_velocity = nullptr;
+  sim.group("top").y = AxisDrive::free_motion();  // free boundaries: the strain is imposed on every element
+  sim.group("bottom").y = AxisDrive::free_motion();
   const double exx = 1.0e-6, eyy = -0.7e-6, exy = 0.4e-6;
   auto& e = sim.elements();
   const double dt = sim.dt();

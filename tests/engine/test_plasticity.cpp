@@ -54,17 +54,17 @@ TEST(Plasticity, DilatancyRaisesMeanStressUnderConstraint) {
       double sum = 0;
       int n = 0;
       for (std::size_t i = 0; i < e.size(); ++i) {
-        if (e.role[i] != 0) continue;
+        if (e.group[i] != kNoGroup) continue;
         sum += (e.sxx[i] + e.syy[i] + e.szz[i]) / 3;
         ++n;
       }
       return sum / n;
     };
     std::vector<double> strain, mean;
-    while (sim.strain_yy() > -4e-3) {
+    while (strain_yy(sim) > -4e-3) {
       sim.step();
       if (sim.steps() % 10 == 0) {
-        strain.push_back(-sim.strain_yy());
+        strain.push_back(-strain_yy(sim));
         mean.push_back(-mean_stress());
       }
     }

@@ -18,10 +18,10 @@ double measure_cp(const std::string& plane) {
   Simulation sim(scene);
   const double cp = p_wave_speed(sim.materials()[0], scene.plane);
   const double T = 25 * scene.element_size_m / cp;
-  sim.top_velocity = nullptr;
-  sim.bottom_velocity = [T](double t) {
+  sim.group("top").y = AxisDrive::free_motion();
+  sim.group("bottom").y = AxisDrive::velocity([T](double t) {
     return t < T ? 1e-3 * std::pow(std::sin(std::numbers::pi * t / T), 2) : 0.0;
-  };
+  });
   const auto& lat = sim.lattice();
   const int r1 = lat.rows / 4, r2 = 3 * lat.rows / 4;
   double best1 = 0, best2 = 0, t1 = 0, t2 = 0;

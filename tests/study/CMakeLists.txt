@@ -12,3 +12,11 @@ if(HCA_STUDY_PYTHON)
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300 LABELS study)
 endif()
+# The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
+if(HCA_STUDY_PYTHON)
+  add_test(NAME golden_uniaxial
+           COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_golden_uniaxial.py)
+  set_tests_properties(golden_uniaxial PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 600 LABELS study)
+endif()

@@ -1,0 +1,234 @@
+// The uniaxial protocol: its keys, platen groups, readings, stop rule, series and outcomes.
+#include "engine/protocols/uniaxial.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/laws/c_solid.hpp"
+#include "engine/scene_reader.hpp"
+#include "engine/simulation.hpp"
+
+namespace hca {
+
+void UniaxialProtocol::resolve(SceneReader& g, Scene& s) {
+  const std::string mode = g.text("loading.mode", "velocity");
+  s.loading.mode = mode == "stress"  ? LoadingMode::stress
+                   : mode == "force" ? LoadingMode::force
+                                     : LoadingMode::velocity;
+  if (s.loading.mode != LoadingMode::velocity) {
+    if (!g.given("loading.target_stress"))
+      throw InputError(g.where("loading.mode"), "loading.target_stress", "",
+                       fmt::format("loading.mode = \"{}\" needs the stress to hold", mode),
+                       "a number > 0 Pa");
+    s.loading.target_stress_Pa = g.real("loading.target_stress", 0);
+    if (!g.given("run.max_time"))
+      throw InputError(g.where("loading.mode"), "run.max_time", "",
+                       fmt::format("a {}-controlled run needs its duration", mode),
+                       "a number > 0 s");
+  }
+  s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
+  s.loading.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
+  // Platen rows follow the platen in y in both senses (they pull in tension); "bonded" also holds
+  // them in x.
+  s.loading.bonded_platens = g.text("loading.platen", "frictionless") == "bonded";
+  const double cp = p_wave_speed(s.solid, s.plane);
+  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
+}
+
+std::unique_ptr<Protocol> UniaxialProtocol::make(const Scene& scene) {
+  return std::make_unique<UniaxialProtocol>(scene);
+}
+
+double UniaxialProtocol::platen_velocity_final(const Simulation& sim) const {
+  return scene_.loading.strain_rate_1_s * sim.lattice().platen_distance();
+}
+
+void UniaxialProtocol::setup(Simulation& sim) {
+  const Lattice& L = sim.lattice();
+  const Loading& ld = scene_.loading;
+  BoundaryGroup top, bottom;
+  top.name = "top";
+  bottom.name = "bottom";
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    if (L.row[i] == 0) bottom.elements.push_back(std::uint32_t(i));
+    else if (L.row[i] == L.rows - 1) top.elements.push_back(std::uint32_t(i));
+    else if (L.row[i] == L.rows / 2) mid_row_.push_back(std::uint32_t(i));
+  }
+  std::sort(mid_row_.begin(), mid_row_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return L.x[a] < L.x[b]; });
+  top.load_width_m = bottom.load_width_m = L.load_width();
+  top.love_arm_m = std::sqrt(3.0) / 4 * L.d;
+  bottom.love_arm_m = -top.love_arm_m;
+
+  // smooth (sinusoidal) ramp to the final platen velocity, traction or force; bottom fixed
+  const double ramp = ld.ramp_time_s;
+  auto smooth = [ramp](double t) {
+    if (t >= ramp || ramp <= 0) return 1.0;
+    return 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
+  };
+  const AxisDrive x_drive = ld.bonded_platens ? AxisDrive::velocity([](double) { return 0.0; })
+                                              : AxisDrive::free_motion();
+  const double q = ld.target_stress_Pa * ld.sign;  // tension positive
+  switch (ld.mode) {
+    case LoadingMode::velocity: {
+      const double V = platen_velocity_final(sim) * ld.sign;
+      top.y = AxisDrive::velocity([V, smooth](double t) { return V * smooth(t); });
+      top.x = x_drive;
+      break;
+    }
+    case LoadingMode::stress:
+      top.y = AxisDrive::traction([q, smooth](double t) { return q * smooth(t); });
+      break;
+    case LoadingMode::force:
+      top.y = AxisDrive::servo([q, smooth](double t) { return q * smooth(t); });
+      top.x = x_drive;
+      top.servo_gain_m_s_N =
+          1 / (scene_.solid.density_kg_m3 * sim.p_wave_speed() * top.load_width_m);
+      break;
+  }
+  bottom.y = AxisDrive::velocity([](double) { return 0.0; });
+  bottom.x = x_drive;
+  top_ = sim.add_group(std::move(top));
+  bottom_ = sim.add_group(std::move(bottom));
+
+  const double cx = 0.5 * L.per_row * L.d, cy = 0.5 * (L.rows - 1) * L.row_spacing();
+  double best = 1e300;
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    const double r2 = (L.x[i] - cx) * (L.x[i] - cx) + (L.y[i] - cy) * (L.y[i] - cy);
+    if (r2 < best) {
+      best = r2;
+      centre_ = std::uint32_t(i);
+    }
+  }
+}
+
+double UniaxialProtocol::strain_yy(const Simulation& sim) const {
+  const auto& g = sim.groups();
+  return (g[top_].displacement_y_m - g[bottom_].displacement_y_m) / sim.lattice().platen_distance();
+}
+
+double UniaxialProtocol::sigma_yy(const Simulation& sim) const {
+  const auto& g = sim.groups();
+  return (g[top_].reaction_y_N - g[bottom_].reaction_y_N) / (2 * sim.lattice().load_width());
+}
+
+double UniaxialProtocol::strain_xx_mid(const Simulation& sim) const {
+  if (mid_row_.size() < 2 || sim.lattice().periodic_x) return 0;
+  const auto& L = sim.lattice();
+  const auto& e = sim.elements();
+  std::uint32_t left = mid_row_.front(), right = mid_row_.front();
+  for (auto i : mid_row_) {
+    if (L.x[i] < L.x[left]) left = i;
+    if (L.x[i] > L.x[right]) right = i;
+  }
+  const double L0 = L.x[right] - L.x[left];
+  return (e.x[right] - e.x[left]) / L0 - 1;
+}
+
+Reading UniaxialProtocol::reading(const Simulation& sim) const {
+  const double sign = scene_.loading.sign;
+  return {sign * strain_yy(sim), sign * sigma_yy(sim)};
+}
+
+std::vector<SeriesColumn> UniaxialProtocol::series_columns(const Simulation& sim) const {
+  std::vector<SeriesColumn> c = {
+      {"axial_strain", [this](const Simulation& s) { return reading(s).strain; }},
+      {"axial_stress_Pa", [this](const Simulation& s) { return reading(s).stress; }},
+      {"lateral_strain", [this](const Simulation& s) { return strain_xx_mid(s); }},
+  };
+  for (auto& col : common_series_columns()) c.push_back(std::move(col));
+  const std::size_t top = top_;
+  const double sign = scene_.loading.sign;
+  c.push_back({"platen_displacement_m", [top, sign](const Simulation& s) {
+                 return sign * s.groups()[top].displacement_y_m;
+               }});
+  if (sim.stages().fluid) {
+    const std::uint32_t centre = centre_;
+    c.push_back({"pore_pressure_centre_Pa",
+                 [centre](const Simulation& s) { return s.elements().pore_pressure[centre]; }});
+  }
+  return c;
+}
+
+std::int64_t UniaxialProtocol::steps_guess(const Simulation& sim) const {
+  const double peak_strain_guess =
+      1.5 * scene_.solid.compressive_strength_Pa / scene_.solid.young_modulus_Pa;
+  return std::int64_t(scene_.loading.ramp_time_s / sim.dt() +
+                      peak_strain_guess / (scene_.loading.strain_rate_1_s * sim.dt()));
+}
+
+StopDecision UniaxialProtocol::stop(const Simulation&, const Reading& now,
+                                    const RunProgress& pr) const {
+  const auto& lim = scene_.limits;
+  if (pr.broken_pairs > 0 && now.stress < lim.stop_drop_fraction * pr.peak_stress)
+    return {true, "ok", fmt::format("stress fell below {} of its peak", lim.stop_drop_fraction)};
+  if (now.strain >= lim.max_strain)
+    return {true, "max_strain", fmt::format("reached run.max_strain = {}", lim.max_strain)};
+  return {};
+}
+
+// Outcomes derived from the parameters alone (parameters.md "Derived quantities").
+nlohmann::json UniaxialProtocol::derived_outcomes() const {
+  nlohmann::json o = nlohmann::json::object();
+  if (!scene_.fluid) return o;
+  const Material& m = scene_.solid;
+  const FluidParams& f = *scene_.fluid;
+  const double k = m.permeability_m2, W = scene_.width_m, phi = m.porosity;
+  const double A = k > 0 ? scene_.loading.strain_rate_1_s * f.viscosity_Pa_s * phi * W * W / (4 * k)
+                         : INFINITY;
+  o["a_fluid_Pa"] = std::isfinite(A) ? nlohmann::json(A) : nlohmann::json(nullptr);
+  // eq. 12, both readings of model.md sec. 8 (docs/model.md: the modulus convention)
+  const double E = m.young_modulus_Pa, a = m.biot_a, b = m.pore_pressure_factor,
+               sc = m.compressive_strength_Pa, Kb = m.bulk_modulus_Pa;
+  const double c_main = law::CSolid::main(E, a, phi, Kb, b, sc);
+  const double c_alt = law::CSolid::alternative(E, a, phi, Kb, b, sc);
+  o["c_solid_main_inv_sqrt_Pa"] = c_main;
+  o["c_solid_alt_inv_sqrt_Pa"] = c_alt;
+  o["a_fluid_c_solid_main"] = std::isfinite(A) ? nlohmann::json(A * c_main) : nlohmann::json(nullptr);
+  o["a_fluid_c_solid_alt"] = std::isfinite(A) ? nlohmann::json(A * c_alt) : nlohmann::json(nullptr);
+  // eq. 11 in true moduli (verification.md sec. 4)
+  const double lam = m.strength_ratio, Ks = m.grain_bulk_modulus_Pa, K = m.bulk_modulus_Pa;
+  o["sigma_min_eq11_Pa"] =
+      sc / (1 + 0.5 * (lam - 1) * (b * f.bulk_modulus_Pa / phi) * (1 / K - 1 / Ks));
+  return o;
+}
+
+nlohmann::json UniaxialProtocol::derived(const Simulation& sim) const {
+  const Lattice& L = sim.lattice();
+  nlohmann::json j;
+  j["rows"] = L.rows;
+  j["elements_per_short_row"] = L.per_row;
+  j["platen_distance_m"] = L.platen_distance();
+  j["load_width_m"] = L.load_width();
+  j["platen_velocity_m_s"] = platen_velocity_final(sim);
+  j["ramp_time_s"] = scene_.loading.ramp_time_s;
+  if (scene_.fluid) {
+    const auto& f = *scene_.fluid;
+    const double k = scene_.solid.permeability_m2;
+    j["filtration_time_s"] =
+        k > 0 ? nlohmann::json(scene_.solid.porosity * f.viscosity_Pa_s * scene_.width_m *
+                               scene_.width_m / (4 * f.bulk_modulus_Pa * k))
+              : nlohmann::json(nullptr);
+  }
+  return j;
+}
+
+void UniaxialProtocol::take_profile(const Simulation& sim, ProbeProfile& p) const {
+  const auto& e = sim.elements();
+  p.coordinate = "x_m";
+  p.x.resize(mid_row_.size());
+  p.pressure.resize(mid_row_.size());
+  p.mean.resize(mid_row_.size());
+  const bool szz = !e.szz.empty(), fluid = !e.pore_pressure.empty();
+  for (std::size_t k = 0; k < mid_row_.size(); ++k) {
+    const auto i = mid_row_[k];
+    p.x[k] = e.x[i];
+    p.pressure[k] = fluid ? e.pore_pressure[i] : 0.0;
+    p.mean[k] = (e.sxx[i] + e.syy[i] + (szz ? e.szz[i] : 0.0)) / 3;
+  }
+}
+
+}  // namespace hca
