@@ -2,6 +2,7 @@
 // record of each fit (JSON beside the store, a row of its `fits` table).
 #include "app/study_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "engine/run.hpp"
 #include "sweep/design.hpp"
 #include "sweep/fits.hpp"
+#include "sweep/inspect.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/store.hpp"
 #include "sweep/study.hpp"
@@ -47,7 +49,8 @@ const nlohmann::json& main_fit(const nlohmann::json& fit) {
 
 std::string study_db(const std::string& study) {
   if (!is_study_file(study)) return study;
-  return sweep::default_db(sweep::read_study(study).name, std::nullopt);
+  // The name alone (not the base scene): a study's store is found even when its base is gone.
+  return sweep::default_db(sweep::study_name_of(study), std::nullopt);
 }
 
 fit::Table load_study_table(const std::string& study) {
@@ -57,27 +60,36 @@ fit::Table load_study_table(const std::string& study) {
   sweep::Store store(db, sweep::Store::Mode::read);
   if (is_study_file(study)) {
     // The store may hold an older design of the study: say so (the fit then uses what is stored).
-    const sweep::Study st = sweep::read_study(study);
-    const auto stored = store.study();
-    if (stored && stored->design_hash != sweep::expand(st).hash)
-      std::cerr << fmt::format("hca: note: {} holds another design of study '{}' than {} (run `hca sweep` to "
-                               "update it); using the stored runs\n",
-                               db, st.name, study);
+    // Without its base scene the study cannot be expanded; the store alone is used.
+    try {
+      const sweep::Study st = sweep::read_study(study);
+      const auto stored = store.study();
+      if (stored && stored->design_hash != sweep::expand(st).hash)
+        std::cerr << fmt::format("hca: note: {} holds another design of study '{}' than {} (run `hca sweep` to "
+                                 "update it); using the stored runs\n",
+                                 db, st.name, study);
+    } catch (const InputError& e) {
+      std::cerr << fmt::format("hca: note: {} cannot be expanded now ({}); using the runs stored in {}\n", study,
+                               e.what(), db);
+    }
   }
   fit::Table t;
   t.source = db + " (results view)";
   sweep::Stmt s(store.db(), "SELECT * FROM results ORDER BY point");
   const int n = s.columns();
   int status_col = -1;
+  int run_col = -1;
   std::vector<int> keep;
   for (int c = 0; c < n; ++c) {
     const std::string name = s.name(c);
     if (name == "status") status_col = c;
+    if (name == "run_id") run_col = c;
     if (name == "run_id" || name == "status" || name == "message") continue;
     keep.push_back(c);
     t.columns.push_back(name);
   }
   std::map<std::string, std::vector<std::int64_t>> left_out;  // status -> points
+  std::vector<std::string> row_runs;                          // run id of each kept row
   while (s.step()) {
     const std::string status = status_col >= 0 ? s.text(status_col) : "ok";
     if (status != "ok") {
@@ -91,6 +103,31 @@ fit::Table load_study_table(const std::string& study) {
       row.push_back(ty == SQLITE_INTEGER || ty == SQLITE_FLOAT ? s.real(c) : std::numeric_limits<double>::quiet_NaN());
     }
     t.rows.push_back(std::move(row));
+    row_runs.push_back(run_col >= 0 ? s.text(run_col) : std::string());
+  }
+  // Every numeric key of each run's stored resolved scene that is not swept becomes a column too
+  // (e.g. the material constants that `fit --law collapse` needs): the store alone is enough.
+  {
+    std::map<std::string, std::map<std::size_t, double>> extra;  // key -> row -> value
+    sweep::Stmt q(store.db(), "SELECT scene FROM runs WHERE run_id = ?1");
+    for (std::size_t i = 0; i < row_runs.size(); ++i) {
+      q.bind(1, row_runs[i]);
+      if (q.step()) {
+        const auto scene = nlohmann::json::parse(q.text(0), nullptr, false);
+        if (scene.is_object())
+          for (const auto& [k, v] : scene.items())
+            if (v.is_number() && std::find(t.columns.begin(), t.columns.end(), k) == t.columns.end())
+              extra[k][i] = v.get<double>();
+      }
+      q.reset();
+    }
+    for (const auto& [k, vals] : extra) {
+      t.columns.push_back(k);
+      for (std::size_t i = 0; i < t.rows.size(); ++i) {
+        const auto it = vals.find(i);
+        t.rows[i].push_back(it == vals.end() ? std::numeric_limits<double>::quiet_NaN() : it->second);
+      }
+    }
   }
   if (!left_out.empty()) {
     std::string what;
@@ -147,7 +184,8 @@ void record_study_fit(const std::string& study, const nlohmann::json& fit, const
   r.json_file = json_path.filename().string();
   r.result = fit;
   const std::int64_t id = sweep::add_fit(store, r);
-  std::cout << fmt::format("recorded fit {} in {} (table fits); wrote {}\n", id, db, json_path.string());
+  // A note on stderr: stdout holds the fit (as a table, or as JSON with --json -).
+  std::cerr << fmt::format("recorded fit {} in {} (table fits); wrote {}\n", id, db, json_path.string());
 }
 
 fit::CliHooks study_hooks() {

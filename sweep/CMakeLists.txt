@@ -15,6 +15,7 @@ add_library(hca_sweep STATIC
   executor.cpp
   mpi_farm.cpp
   runner.cpp
+  inspect.cpp
   sweep_cli.cpp
 )
 target_include_directories(hca_sweep PUBLIC ${PROJECT_SOURCE_DIR})

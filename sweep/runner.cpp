@@ -14,6 +14,7 @@
 
 #include "sweep/design.hpp"
 #include "sweep/executor.hpp"
+#include "sweep/inspect.hpp"
 #include "sweep/mpi_farm.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/store.hpp"
@@ -263,10 +264,48 @@ int run_sweep(const SweepOptions& o) {
   return 0;
 }
 
+namespace {
+
+// Status from the store alone: the study's base scene (or a CSV) is not on disk, so the study
+// cannot be expanded; the stored design and runs still tell the progress.
+int show_stored_status(const std::string& study_file, const std::string& db, const std::string& why) {
+  Store s(db, Store::Mode::read);
+  const auto old = s.study();
+  const std::size_t points = stored_point_count(s);
+  std::map<std::string, std::size_t> count;
+  for (const auto& [id, status] : s.run_statuses()) ++count[status];
+  std::size_t runs = 0;
+  for (const auto& [k, n] : count) runs += n;
+  std::cout << fmt::format("study {} ({}): {} points, {} distinct runs (as stored)\n",
+                           old ? old->name : "?", study_file, points, runs);
+  std::cout << fmt::format("database {}: design as stored; the study file cannot be expanded now ({}), so a "
+                           "change of the design cannot be checked\n",
+                           db, why);
+  for (const auto& [k, n] : count) std::cout << fmt::format("  {:<16} {}\n", k, n);
+  return 0;
+}
+
+}  // namespace
+
 int show_status(const std::string& study_file, const std::string& db_opt) {
-  const Study st = read_study(study_file);
-  const Design d = expand(st);
   const std::optional<Shard> shard = shard_from_env();
+  std::optional<Study> parsed;
+  std::optional<Design> design;
+  std::string why;
+  try {
+    parsed = read_study(study_file);
+    design = expand(*parsed);
+  } catch (const InputError& e) {
+    // Without the base scene (or a point file) the study cannot be expanded: its store, if any,
+    // still answers. A study file that is itself broken is an error as before.
+    const std::string db = db_opt.empty() ? default_db(study_name_of(study_file), shard) : db_opt;
+    const bool file_missing = e.problem.find("not found") != std::string::npos && e.where.file != "";
+    if (!fs::exists(db) || !file_missing || !fs::exists(study_file)) throw;
+    why = e.what();
+  }
+  if (!design) return show_stored_status(study_file, db_opt.empty() ? default_db(study_name_of(study_file), shard) : db_opt, why);
+  const Study& st = *parsed;
+  const Design& d = *design;
   const std::string db = db_opt.empty() ? default_db(st.name, shard) : db_opt;
   std::cout << fmt::format("study {} ({}): {} points, {} distinct runs\n", st.name, study_file,
                            d.points.size(), d.run_points.size());
@@ -285,7 +324,7 @@ int show_status(const std::string& study_file, const std::string& db_opt) {
   std::cout << fmt::format("database {}: design {}\n", db,
                            !old ? "not fixed yet"
                            : old->design_hash == d.hash ? "unchanged"
-                                                        : "CHANGED since the sweep started (hca sweep refuses without --force)");
+                                                        : "CHANGED since the sweep started (see `hca sweep --dry-run`)");
   for (const auto& [k, n] : count) std::cout << fmt::format("  {:<16} {}\n", k, n);
   Stmt f(s.db(), "SELECT r.run_id, r.status, r.message FROM runs r WHERE r.status IN ('timeout','unstable','error')");
   int shown = 0;
@@ -294,8 +333,7 @@ int show_status(const std::string& study_file, const std::string& db_opt) {
 }
 
 int export_results(const std::string& arg, const std::string& out) {
-  std::string db = arg;
-  if (fs::path(arg).extension() == ".toml") db = default_db(read_study(arg).name, std::nullopt);
+  const std::string db = store_of(arg, "");
   Store s(db, Store::Mode::read);
   if (out.empty() || out == "-") {
     export_csv(s, std::cout);

@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "engine/params.hpp"
+#include "sweep/inspect.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/store.hpp"
 
@@ -18,7 +19,20 @@ void add_cli(CLI::App& app) {
     auto a = std::make_shared<Args>();
     auto* c = app.add_subcommand("sweep", "run every point of a study (resumes: finished runs are skipped)");
     c->add_option("study", a->study, "study file (TOML)")->required();
-    c->add_option("-j,--jobs", a->jobs, "runs at a time on this host (default: all cores)");
+    c->add_option("-j,--jobs", a->jobs, "runs at a time on this host (default: all cores)")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+              long n = 0;
+              try {
+                n = std::stol(v);
+              } catch (const std::exception&) {
+                return "";  // not a number: the conversion reports it
+              }
+              return n >= 1 ? std::string()
+                            : v + " is not allowed (allowed: a whole number >= 1 of runs at a time; leave "
+                                  "--jobs out for all cores)";
+            },
+            "N >= 1"));
     c->add_flag("--dry-run", a->dry, "list every point with its run id and status; write nothing");
     c->add_option("--shard", a->shard,
                   "run only shard i of n (i/n, 0-based; default from SLURM_ARRAY_TASK_ID/COUNT)");
@@ -29,7 +43,7 @@ void add_cli(CLI::App& app) {
     c->callback([a] {
       SweepOptions o;
       o.study_file = a->study;
-      o.jobs = a->jobs > 0 ? a->jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+      o.jobs = a->jobs >= 1 ? a->jobs : int(std::max(1u, std::thread::hardware_concurrency()));
       o.dry_run = a->dry;
       if (!a->shard.empty()) o.shard = parse_shard(a->shard, "--shard");
       o.force = a->force;
@@ -60,12 +74,41 @@ void add_cli(CLI::App& app) {
     });
   }
   {
+    struct Args {
+      std::string source, out, db, series;
+    };
+    auto a = std::make_shared<Args>();
+    auto* c = app.add_subcommand("export", "write the results view (or one run's time series) as CSV");
+    c->add_option("source", a->source, "study file (.toml) or database (or --db)");
+    c->add_option("-o,--out", a->out, "CSV file (default: standard output)");
+    c->add_option("--db", a->db, "database (default results/<study>/study.sqlite)");
+    c->add_option("--series", a->series,
+                  "RUN_ID: that run's time series instead (looked up in --db, the study's store, or results/*/)");
+    c->callback([a] {
+      if (!a->series.empty()) {
+        export_series(a->series, a->source, a->db, a->out);
+        return;
+      }
+      export_results(store_of(a->source, a->db), a->out);
+    });
+  }
+  {
     auto src = std::make_shared<std::string>();
-    auto out = std::make_shared<std::string>();
-    auto* c = app.add_subcommand("export", "write the results view as CSV");
-    c->add_option("source", *src, "study file (.toml) or database")->required();
-    c->add_option("-o,--out", *out, "CSV file (default: standard output)");
-    c->callback([src, out] { export_results(*src, *out); });
+    auto db = std::make_shared<std::string>();
+    auto* c = app.add_subcommand("runs", "list the runs of a study: point, run id, status, swept keys, strength");
+    c->add_option("source", *src, "study file (.toml) or database (or --db)");
+    c->add_option("--db", *db, "database (default results/<study>/study.sqlite)");
+    c->callback([src, db] { list_runs(*src, *db); });
+  }
+  {
+    auto target = std::make_shared<std::string>();
+    auto src = std::make_shared<std::string>();
+    auto db = std::make_shared<std::string>();
+    auto* c = app.add_subcommand("show", "one run: resolved scene, outcomes, stage list and where its files are");
+    c->add_option("run", *target, "run id (or a unique prefix), or a folder written by `hca run --out`")->required();
+    c->add_option("source", *src, "study file (.toml) or database to look the run id up in");
+    c->add_option("--db", *db, "database to look the run id up in (default: the study's, else results/*/*.sqlite)");
+    c->callback([target, src, db] { show_run(*target, *src, *db); });
   }
 }
 
