@@ -45,8 +45,23 @@ void add_params_command(CLI::App& app) {
       std::cout << parameters_markdown();
       return;
     }
-    for (const auto& s : param_specs())
-      std::cout << fmt::format("{:34} {:8} {}  [{}]\n", s.key, s.unit, s.doc, s.allowed_text());
+    // One block per key: name, unit, type and default; the full meaning; what is allowed.
+    ParamSet empty;
+    empty.mark_table("fluid");
+    const auto defaults = resolve_scene(empty).resolved;
+    bool first = true;
+    for (const auto& s : param_specs()) {
+      const char* type = s.type == ParamType::real      ? "real"
+                         : s.type == ParamType::integer ? "integer"
+                         : s.type == ParamType::boolean ? "boolean"
+                                                        : "text";
+      const std::string def = defaults.contains(s.key) ? defaults[s.key].dump() : "none (unset)";
+      std::cout << fmt::format("{}{}  [{}]  {}, default {}{}\n    {}\n    allowed: {}\n", first ? "" : "\n", s.key,
+                               s.unit.empty() ? "-" : s.unit, type, def, s.identity ? "" : " (output: not in the run id)",
+                               s.doc, s.allowed_text());
+      first = false;
+    }
+    std::cout << "\n(defaults as a scene with a [fluid] table resolves them; some depend on other keys)\n";
   });
 }
 

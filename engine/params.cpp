@@ -118,6 +118,13 @@ void ParamSet::set(const std::string& key, ParamValue value, const SourceLoc& wh
   }
   if (s->type == ParamType::real && std::holds_alternative<std::int64_t>(value))
     value = double(std::get<std::int64_t>(value));
+  // An integer key written as an integral number (`scene.seed = 1.0`, `run.max_steps = 1e3`).
+  if (s->type == ParamType::integer && std::holds_alternative<double>(value)) {
+    const double x = std::get<double>(value);
+    if (std::isfinite(x) && x == std::trunc(x) && std::abs(x) < 9.0e18) value = std::int64_t(x);
+    else throw InputError(where, key, to_string(value), "expected an integer (the value is not integral)",
+                          s->allowed_text());
+  }
   check_value(*s, value, where);
   values_[key] = Param{std::move(value), where};
 }
@@ -208,8 +215,14 @@ ParamValue parse_value(const ParamSpec& s, std::string_view text, const SourceLo
     case ParamType::integer: {
       std::int64_t i = 0;
       auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), i);
-      if (ec != std::errc() || p != t.data() + t.size()) return fail("expected an integer");
-      return i;
+      if (ec == std::errc() && p == t.data() + t.size()) return i;
+      // 1e3, 10.0: integral numbers are integers (ParamSet::set converts them).
+      double d = 0;
+      auto [q, ec2] = std::from_chars(t.data(), t.data() + t.size(), d);
+      if (ec2 != std::errc() || q != t.data() + t.size() || t.empty()) return fail("expected an integer");
+      if (!(std::isfinite(d) && d == std::trunc(d) && std::abs(d) < 9.0e18))
+        return fail("expected an integer (the value is not integral)");
+      return std::int64_t(d);
     }
     case ParamType::real: {
       double d = 0;
@@ -228,13 +241,23 @@ void apply_override(ParamSet& set, std::string_view assignment, const std::strin
   if (eq == std::string_view::npos || eq == 0)
     throw InputError(where, std::string(assignment), "", "an override must read key=value",
                      "e.g. --set loading.strain_rate=10");
-  const std::string key(assignment.substr(0, eq));
+  // `key = value` with spaces around either side is the same as key=value.
+  auto trim = [](std::string_view v) {
+    const auto b = v.find_first_not_of(" \t");
+    if (b == std::string_view::npos) return std::string_view();
+    return v.substr(b, v.find_last_not_of(" \t") - b + 1);
+  };
+  const std::string key(trim(assignment.substr(0, eq)));
+  const std::string_view text = trim(assignment.substr(eq + 1));
+  if (key.empty())
+    throw InputError(where, std::string(assignment), "", "an override must read key=value",
+                     "e.g. --set loading.strain_rate=10");
   const ParamSpec* s = find_param_spec(key);
   if (!s) {
-    set.set(key, std::string(assignment.substr(eq + 1)), where);  // throws "unknown key"
+    set.set(key, std::string(text), where);  // throws "unknown key"
     return;
   }
-  set.set(key, parse_value(*s, assignment.substr(eq + 1), where), where);
+  set.set(key, parse_value(*s, text, where), where);
 }
 
 }  // namespace hca

@@ -118,6 +118,10 @@ void write_json(const std::string& path, const nlohmann::json& j) {
     out << j.dump(2) << '\n';
 }
 
+// The human-readable table goes to stdout, unless `--json -` puts the JSON there (stdout then
+// holds JSON only, so `hca fit ... --json - | jq` works).
+std::ostream& table_stream(const Args& a) { return a.json_out == "-" ? std::cerr : std::cout; }
+
 void write_residuals(const std::string& path, const FitResult& r) {
     std::vector<double> row;
     for (std::size_t i = 0; i < r.x.size(); ++i) row.push_back(static_cast<double>(i < r.rows.size() ? r.rows[i] : i));
@@ -182,14 +186,14 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
             const Table t = load(*fa, hooks);
             if (fa->law == "collapse") {
                 const CollapseResult r = collapse(t, collapse_options(*fa));
-                std::cout << format_table(r);
+                table_stream(*fa) << format_table(r);
                 if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
                 if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r.candidates.front().fit);
                 if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
                 return;
             }
             const FitResult r = fit_law(fa->law, t, fit_options(*fa));
-            std::cout << format_table(r);
+            table_stream(*fa) << format_table(r);
             if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
             if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r);
             if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <limits>
 
@@ -101,6 +102,8 @@ Table read_csv(const std::string& path) {
     bool have_header = false;
     while (std::getline(in, line)) {
         ++lineno;
+        // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column name.
+        if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
         const std::string tl = trim(line);
         if (tl.empty() || tl[0] == '#') continue;
         bool ok = true;
@@ -109,6 +112,10 @@ Table read_csv(const std::string& path) {
         if (!have_header) {
             for (auto& f : fields) {
                 if (f.empty()) throw FitError(fmt::format("{}:{}: empty column name in header", path, lineno));
+                if (std::find(t.columns.begin(), t.columns.end(), f) != t.columns.end())
+                    throw FitError(fmt::format("{}:{}: column '{}' appears twice in the header (each column name "
+                                               "once, so that --x/--y name one column)",
+                                               path, lineno, f));
                 t.columns.push_back(f);
             }
             have_header = true;

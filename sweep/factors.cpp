@@ -220,6 +220,8 @@ void read_points_csv(const Study& st, const std::string& path, const SourceLoc& 
   bool header = true;
   while (std::getline(in, line)) {
     ++ln;
+    // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first key.
+    if (ln == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     std::vector<std::pair<std::string, int>> cells;  // text, column
     std::size_t start = 0;
@@ -232,6 +234,9 @@ void read_points_csv(const Study& st, const std::string& path, const SourceLoc& 
     if (header) {
       for (const auto& [c, col] : cells) {
         check_key(st, c, SourceLoc{path, ln, col});
+        if (std::find(f.keys.begin(), f.keys.end(), c) != f.keys.end())
+          fail(SourceLoc{path, ln, col}, c, "", "the header names this key twice",
+               "each key once in the header line");
         f.keys.push_back(c);
       }
       header = false;

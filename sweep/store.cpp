@@ -127,6 +127,12 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
     }
   } else if (!std::filesystem::exists(path)) {
     throw std::runtime_error("results store " + path + " does not exist (run `hca sweep` first)");
+  } else if (std::filesystem::is_regular_file(path) && std::filesystem::file_size(path) == 0) {
+    throw InputError(SourceLoc{path, 0, 0}, "", "",
+                     "the results store is an empty file (0 bytes): no sweep has written it (a copy or "
+                     "download that failed, or a file made by hand)",
+                     "delete it and run `hca sweep STUDY.toml` (it resumes from nothing), or give the right "
+                     "store with --db PATH");
   }
   const int flags = mode == Mode::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                                         : SQLITE_OPEN_READONLY;
@@ -140,6 +146,24 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
     migrate();
   } else {
     // Readers accept every version from 1 up: later migrations only add tables (v2: fits).
+    std::int64_t version = 0;
+    try {
+      Stmt v(db_, "PRAGMA user_version");
+      v.step();
+      version = v.integer(0);
+    } catch (const std::runtime_error&) {
+      const std::string why = sqlite3_errmsg(db_);
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw InputError(SourceLoc{path, 0, 0}, "", "", "not a results store: " + why,
+                       "the study.sqlite that `hca sweep` writes (results/<study>/study.sqlite), or --db PATH");
+    }
+    if (version == 0) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw InputError(SourceLoc{path, 0, 0}, "", "", "an SQLite database, but not a results store of hca (no schema)",
+                       "the study.sqlite that `hca sweep` writes (results/<study>/study.sqlite), or --db PATH");
+    }
     Stmt v(db_, "PRAGMA user_version");
     v.step();
     if (v.integer(0) < 1 || v.integer(0) > kSchemaVersion)

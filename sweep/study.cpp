@@ -238,6 +238,26 @@ Study read_study(const std::string& path) {
          "TOML syntax error: " + std::string(e.description()), "valid TOML (see docs/sweep.md)");
   }
   const std::string dir = std::filesystem::path(path).parent_path().string();
+  if (!root.contains("base")) {
+    // A scene file given where a study belongs: its top-level tables are scene tables.
+    const toml::node* first = nullptr;  // the scene table that comes first in the file
+    std::string first_name;
+    for (const auto& [k, v] : root) {
+      const std::string table(k.str());
+      bool scene_table = false;
+      for (const auto& p : param_specs())
+        if (p.key.rfind(table + ".", 0) == 0) scene_table = true;
+      if (scene_table && (!first || v.source().begin.line < first->source().begin.line)) {
+        first = &v;
+        first_name = table;
+      }
+    }
+    if (first)
+        fail(loc_of(*first, path), "[" + first_name + "]", "",
+             "this is a scene file (it has scene tables and no base), not a study",
+             "run it with `hca run " + path + "`, or write a study with base = \"" +
+                 std::filesystem::path(path).filename().string() + "\" and [[factor]] tables (docs/sweep.md)");
+  }
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     if (key != "study" && key != "base" && key != "factor" && key != "derive" && key != "variables")
