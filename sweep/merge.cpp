@@ -2,7 +2,9 @@
 // (finished > failed > running > pending); equal ranks keep what `out` already has.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 
 #include "sweep/store.hpp"
@@ -34,13 +36,30 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
         src_name = s.text(1);
       }
       const auto mine = dst.study();
-      if (mine && mine->design_hash != src_hash)
-        throw std::runtime_error(fmt::format(
-            "merge: {} holds a different design of study '{}' (design hash {} vs {} in {}); "
-            "merge only shards of one study file",
-            in, src_name, src_hash.substr(0, 12), mine->design_hash.substr(0, 12), out));
+      // Designs of one study that grew: the one whose runs include all of the other's wins (the
+      // grown design); designs where neither holds the other are of different studies.
+      bool adopt_src = !mine;
+      if (mine && mine->design_hash != src_hash) {
+        auto ids = [&](const char* schema) {
+          std::set<std::string> r;
+          Stmt q(dst.db(), fmt::format("SELECT DISTINCT run_id FROM {}.points", schema));
+          while (q.step()) r.insert(q.text(0));
+          return r;
+        };
+        const auto a = ids("main"), b = ids("src");
+        const bool src_grew = std::includes(b.begin(), b.end(), a.begin(), a.end());
+        const bool dst_grew = std::includes(a.begin(), a.end(), b.begin(), b.end());
+        if (!src_grew && !dst_grew)
+          throw std::runtime_error(fmt::format(
+              "merge: {} holds a different design of study '{}' (design hash {} vs {} in {}), and neither "
+              "holds all runs of the other; merge only shards of one study file (a study that grew is fine)",
+              in, src_name, src_hash.substr(0, 12), mine->design_hash.substr(0, 12), out));
+        adopt_src = src_grew;
+      }
       dst.transaction([&] {
-        if (!mine) {
+        if (adopt_src) {
+          dst.exec("DELETE FROM main.study");
+          dst.exec("DELETE FROM main.points");
           dst.exec("INSERT INTO main.study SELECT * FROM src.study");
           dst.exec("INSERT INTO main.points SELECT * FROM src.points");
         }

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
@@ -53,6 +54,13 @@ std::optional<Shard> shard_from_env() {
   return parse_shard(fmt::format("{}/{}", i, count), "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
 }
 
+int shard_of(const std::string& run_id, const Shard& shard) {
+  // The run id is 16 hex digits of a sha256: its value is uniform, so shards are even.
+  std::uint64_t h = 0;
+  for (char c : run_id.substr(0, 16)) h = h * 16 + std::uint64_t(std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : (c | 0x20) - 'a' + 10);
+  return int(h % std::uint64_t(shard.count));
+}
+
 std::string default_db(const std::string& name, const std::optional<Shard>& shard) {
   if (shard && shard->count > 1)
     return fmt::format("results/{}/shard-{}-of-{}.sqlite", name, shard->index, shard->count);
@@ -73,13 +81,43 @@ std::size_t stored_point_count(Store& s) {
   return std::size_t(q.integer(0));
 }
 
-// Refuses to mix designs in one database unless --force (which fixes the new design).
+std::set<std::string> stored_run_ids(Store& s) {
+  std::set<std::string> ids;
+  Stmt q(s.db(), "SELECT DISTINCT run_id FROM points");
+  while (q.step()) ids.insert(q.text(0));
+  return ids;
+}
+
+// How a changed design relates to the stored one: runs kept (in both), new, and dropped (stored
+// runs no point of the new design refers to).
+struct DesignChange {
+  std::size_t kept = 0, added = 0, dropped = 0;
+};
+DesignChange compare_designs(Store& s, const Design& d) {
+  const auto old_ids = stored_run_ids(s);
+  std::set<std::string> new_ids;
+  for (const auto& p : d.points) new_ids.insert(p.run_id);
+  DesignChange c;
+  for (const auto& id : new_ids) (old_ids.count(id) ? c.kept : c.added) += 1;
+  for (const auto& id : old_ids) c.dropped += new_ids.count(id) ? 0 : 1;
+  return c;
+}
+
+// A study that grew (every stored run is still in the design) continues: the stored runs are kept
+// and only the new ones run. A design that drops stored runs is refused unless --force (which
+// fixes the new design, deletes the dropped runs and reruns every point).
 void check_design(const std::string& db, const Study& st, const Design& d, bool force, Progress* log) {
   if (!fs::exists(db)) return;
   Store r(db, Store::Mode::read);
   const auto old = r.study();
   if (!old) return;
   if (old->design_hash != d.hash) {
+    const DesignChange c = compare_designs(r, d);
+    if (c.dropped == 0) {
+      if (log) log->note(fmt::format("hca sweep: the study grew since {} was started: {} new runs; the {} stored "
+                                     "runs are kept", db, c.added, c.kept));
+      return;
+    }
     if (force) {
       if (log) log->note(fmt::format("hca sweep: the study changed since {} was started; --force: replacing "
                                      "its design and rerunning every point", db));
@@ -87,11 +125,12 @@ void check_design(const std::string& db, const Study& st, const Design& d, bool 
     }
     throw InputError(SourceLoc{st.file, 0, 0}, "", "",
                      fmt::format("the study changed since its sweep started: {} now expands to {} points "
-                                 "(design {}), {} holds {} points (design {})",
+                                 "(design {}), {} holds {} points (design {}); {} stored runs are not in the "
+                                 "new design ({} kept, {} new)",
                                  st.file, d.points.size(), d.hash.substr(0, 12), db, stored_point_count(r),
-                                 old->design_hash.substr(0, 12)),
-                     "restore the study file, rerun with --force to replace the stored design (every "
-                     "point reruns), or give another --db");
+                                 old->design_hash.substr(0, 12), c.dropped, c.kept, c.added),
+                     "restore the study file (adding points or levels is fine: a study may grow), rerun "
+                     "with --force to replace the stored design (every point reruns), or give another --db");
   }
   if (old->text_hash != sha256_hex(st.text) && log)
     log->note("hca sweep: the study file's text changed but its design did not; continuing");
@@ -131,10 +170,11 @@ int run_sweep(const SweepOptions& o) {
   const std::string db = db_of(st);
   const fs::path results_dir = dir_of(db);
 
-  // The distinct runs this invocation is responsible for, in design order.
+  // The distinct runs this invocation is responsible for, in design order. A run's shard is decided
+  // by its run id (a hash), not its position, so a study that grows keeps every run in its shard.
   std::vector<std::size_t> mine;
   for (std::size_t k = 0; k < d.run_points.size(); ++k)
-    if (!shard || int(k % std::size_t(shard->count)) == shard->index) mine.push_back(d.run_points[k]);
+    if (!shard || shard_of(d.points[d.run_points[k]].run_id, *shard) == shard->index) mine.push_back(d.run_points[k]);
 
   if (o.dry_run) {
     std::map<std::string, std::string> statuses;
@@ -144,16 +184,24 @@ int run_sweep(const SweepOptions& o) {
         Store r(db, Store::Mode::read);
         statuses = r.run_statuses();
         const auto old = r.study();
-        note = old && old->design_hash != d.hash ? "the stored design DIFFERS (sweep would refuse without --force)"
-                                                 : "stored design unchanged";
+        if (old && old->design_hash != d.hash) {
+          const DesignChange c = compare_designs(r, d);
+          note = c.dropped == 0
+                     ? fmt::format("the study grew: {} new runs, {} stored runs kept", c.added, c.kept)
+                     : fmt::format("the stored design DIFFERS: {} stored runs are not in it (sweep would refuse "
+                                   "without --force)", c.dropped);
+        } else {
+          note = "stored design unchanged";
+        }
       } catch (const std::exception& e) {
         note = std::string("unreadable: ") + e.what();
       }
     }
     std::set<std::string> in_shard;
     for (std::size_t p : mine) in_shard.insert(d.points[p].run_id);
-    std::size_t would = 0;
+    std::size_t would = 0, fresh = 0;
     std::set<std::string> counted;
+    for (std::size_t p : d.run_points) fresh += statuses.count(d.points[p].run_id) ? 0 : 1;
     std::cout << fmt::format("# study {} ({}): {} points, {} distinct runs; database {} ({})\n", st.name,
                              st.file, d.points.size(), d.run_points.size(), db, note);
     std::cout << "# point run_id status parameters\n";
@@ -165,8 +213,9 @@ int run_sweep(const SweepOptions& o) {
       else if (todo && counted.insert(p.run_id).second) ++would;
       std::cout << fmt::format("{} {} {} {}\n", p.index, p.run_id, s, values_text(p.values));
     }
-    std::cout << fmt::format("# would run {} of {} distinct runs{}\n", would, d.run_points.size(),
-                             shard ? fmt::format(" (shard {}/{})", shard->index, shard->count) : "");
+    std::cout << fmt::format("# would run {} of {} distinct runs{}; {} not in the store yet\n", would,
+                             d.run_points.size(),
+                             shard ? fmt::format(" (shard {}/{})", shard->index, shard->count) : "", fresh);
     return 0;
   }
 

@@ -7,8 +7,12 @@
 namespace hca::sweep {
 
 struct Shard {
-  int index = 0, count = 1;  // this shard runs the distinct runs k with k % count == index
+  int index = 0, count = 1;  // this shard runs the distinct runs whose shard_of() is index
 };
+
+// The shard of a run: its run id (hex) as a number, mod count. Independent of the design's order,
+// so adding points to a study does not move a run to another shard.
+int shard_of(const std::string& run_id, const Shard& shard);
 
 // "i/n" with 0 <= i < n; throws InputError.
 Shard parse_shard(const std::string& text, const std::string& origin);

@@ -21,7 +21,9 @@ r = T.hca("sweep", study, "--db", s1, env=env)
 assert "shard 1/2" in r.stderr, r.stderr
 n0 = T.query(s0, "SELECT COUNT(*) FROM runs WHERE status = 'ok'")[0][0]
 n1 = T.query(s1, "SELECT COUNT(*) FROM runs WHERE status = 'ok'")[0][0]
-assert n0 == n1 == 4, (n0, n1)
+# A run's shard is its run id (hex) mod n, whatever its position in the design.
+want = [sum(1 for r in ref if int(r["run_id"], 16) % 2 == i) for i in (0, 1)]
+assert [n0, n1] == want and n0 + n1 == 8, (n0, n1, want)
 merged = os.path.join(work, "merged.sqlite")
 T.hca("merge", merged, s0, s1)
 T.same_table(T.results(merged), ref, "two shards merged vs unsharded")

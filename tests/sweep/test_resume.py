@@ -53,9 +53,11 @@ T.same_table(T.results(db), T.results(ref), "killed+resumed vs uninterrupted res
 # A third invocation runs nothing.
 r = T.hca("sweep", study, "--db", db)
 assert "0 to run" in r.stderr
-# A changed study is refused (exit 2, nothing rewritten) unless --force.
+# A changed study that drops stored runs is refused (exit 2, nothing rewritten) unless --force (a
+# study that only grows continues: test_grow.py). Porosity 0.1 is the default, so 0.2 and 0.3 give
+# every point new physics.
 with open(study, "a") as f:
-    f.write('[[factor]]\nkind = "grid"\nkey = "solid.porosity"\nvalues = [0.1, 0.2]\n')
+    f.write('[[factor]]\nkind = "grid"\nkey = "solid.porosity"\nvalues = [0.2, 0.3]\n')
 r = T.hca("sweep", study, "--db", db, check=False)
 assert r.returncode == 2 and "the study changed since its sweep started" in r.stderr, r.stderr
 assert T.query(db, "SELECT COUNT(*) FROM points")[0][0] == total
