@@ -7,11 +7,18 @@ gtest_discover_tests(sweep_tests)
 
 find_program(HCA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(HCA_SYSTEM_PYTHON)
-  foreach(t malformed failures resume jobs fields mpi_shards cli inspect)
+  foreach(t malformed failures resume jobs fields mpi_shards cli inspect grow)
     add_test(NAME sweep_${t}
              COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
     set_tests_properties(sweep_${t} PROPERTIES
       ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
       SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS sweep)
   endforeach()
+endif()
+if(HCA_SYSTEM_PYTHON)
+  # The newcomer's session of README.md, extracted from the README and run as written.
+  add_test(NAME readme_session COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_readme_session.py)
+  set_tests_properties(readme_session PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300 LABELS "sweep;readme")
 endif()
