@@ -5,7 +5,7 @@ set -euo pipefail
 PKGS=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev libhdf5-dev libsqlite3-dev
-  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev libmuparser-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   gnuplot-nox python3 python3-matplotlib python3-numpy python3-h5py hdf5-tools sqlite3

@@ -22,6 +22,9 @@ target_include_directories(hca_sweep PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hca_sweep PUBLIC hca_engine SQLite::SQLite3 ${HDF5_LIBRARIES} GSL::gsl
                       fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::TOMLPP)
 target_include_directories(hca_sweep SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+# muParser evaluates the [derive] expressions (expr.cpp); Debian's libmuparser-dev.
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+target_link_libraries(hca_sweep PRIVATE PkgConfig::MUPARSER)
 find_package(Threads REQUIRED)
 target_link_libraries(hca_sweep PUBLIC Threads::Threads)
 if(MPI_FOUND)

@@ -1,149 +1,119 @@
-// Recursive-descent parser and tree evaluator for derived-setting expressions (expr.hpp).
+// Derived-setting expressions (expr.hpp) parsed and evaluated by muParser, configured to the
+// grammar the study files have always used: dotted names, no built-in constants, only the
+// functions listed in expr.hpp, signs that bind tighter than ^, no optimizer (so results are the
+// plain IEEE operations in the order written, without muParser's rewrites such as x^3 -> x*x*x).
 #include "sweep/expr.hpp"
 
+#include <muParser.h>
+
+#include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
-#include <stdexcept>
-#include <vector>
+#include <map>
+#include <mutex>
 
 namespace hca::sweep {
 
-struct Expr::Node {
-  enum Kind { number, name, neg, add, sub, mul, div, pow, call } kind = number;
-  double value = 0;
-  std::string id;
-  std::vector<std::shared_ptr<const Node>> kids;
+struct Expr::Impl {
+  mu::Parser parser;
+  std::map<std::string, double> vars;  // muParser reads the values through these addresses
+  std::vector<std::string> order;      // names as the parser met them
+  std::mutex mutex;                    // eval writes vars; copies of an Expr share one Impl
 };
 
 namespace {
 
-using NodeP = std::shared_ptr<const Expr::Node>;
+const char* const kNameChars =
+    "0123456789_.abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+const char* const kFunctions = "sqrt exp log log10 abs pow min max";
 
-struct Parser {
-  const std::string& s;
-  std::size_t i = 0;
-  std::set<std::string>& names;
+bool name_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+}
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument(what + " at character " + std::to_string(i + 1) + " of \"" + s +
-                                "\"");
-  }
-  void ws() {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-  }
-  bool eat(char c) {
-    ws();
-    if (i < s.size() && s[i] == c) {
-      ++i;
-      return true;
-    }
-    return false;
-  }
-  static NodeP make(Expr::Node::Kind k, std::vector<NodeP> kids, double v = 0, std::string id = {}) {
-    auto n = std::make_shared<Expr::Node>();
-    n->kind = k;
-    n->kids = std::move(kids);
-    n->value = v;
-    n->id = std::move(id);
-    return n;
-  }
-  NodeP sum() {
-    NodeP a = term();
-    while (true) {
-      if (eat('+')) a = make(Expr::Node::add, {a, term()});
-      else if (eat('-')) a = make(Expr::Node::sub, {a, term()});
-      else return a;
-    }
-  }
-  NodeP term() {
-    NodeP a = power();
-    while (true) {
-      if (eat('*')) a = make(Expr::Node::mul, {a, power()});
-      else if (eat('/')) a = make(Expr::Node::div, {a, power()});
-      else return a;
-    }
-  }
-  NodeP power() {
-    NodeP a = unary();
-    if (eat('^')) return make(Expr::Node::pow, {a, power()});
-    return a;
-  }
-  NodeP unary() {
-    if (eat('-')) return make(Expr::Node::neg, {unary()});
-    if (eat('+')) return unary();
-    return primary();
-  }
-  NodeP primary() {
-    ws();
-    if (i >= s.size()) fail("unexpected end of expression");
+double f_sqrt(double x) { return std::sqrt(x); }
+double f_exp(double x) { return std::exp(x); }
+double f_log(double x) { return std::log(x); }
+double f_log10(double x) { return std::log10(x); }
+double f_abs(double x) { return std::abs(x); }
+double f_pow(double x, double y) { return std::pow(x, y); }
+double f_min(double x, double y) { return std::min(x, y); }
+double f_max(double x, double y) { return std::max(x, y); }
+double f_neg(double x) { return -x; }
+double f_plus(double x) { return x; }
+
+double* new_var(const char* name, void* data) {
+  auto* impl = static_cast<Expr::Impl*>(data);
+  auto [it, fresh] = impl->vars.try_emplace(name, 1.0);
+  if (fresh) impl->order.push_back(it->first);
+  return &it->second;
+}
+
+[[noreturn]] void fail(const std::string& text, const std::string& what, std::size_t at) {
+  at = std::min(at, text.size());
+  throw ExprError(what + " at character " + std::to_string(at + 1) + " of \"" + text + "\"", at);
+}
+
+// 0-based start of the name that ends right before `at` (skipping blanks), or npos.
+std::size_t name_before(const std::string& s, std::size_t at) {
+  std::size_t j = std::min(at, s.size());
+  while (j > 0 && std::isspace(static_cast<unsigned char>(s[j - 1]))) --j;
+  std::size_t b = j;
+  while (b > 0 && name_char(s[b - 1])) --b;
+  if (b == j || !(std::isalpha(static_cast<unsigned char>(s[b])) || s[b] == '_'))
+    return std::string::npos;
+  return b;
+}
+
+// What muParser would accept beyond the study grammar: other operator characters (comparisons,
+// logic, assignment, ?:) and comma-separated lists outside a function call.
+void check_characters(const std::string& s) {
+  std::vector<bool> call;  // one per open '(': is it a function call?
+  for (std::size_t i = 0; i < s.size(); ++i) {
     const char c = s[i];
-    if (c == '(') {
-      ++i;
-      NodeP a = sum();
-      if (!eat(')')) fail("expected ')'");
-      return a;
+    if (std::isspace(static_cast<unsigned char>(c)) || name_char(c)) continue;
+    switch (c) {
+      case '+': case '-': case '*': case '/': case '^': continue;
+      case '(': call.push_back(name_before(s, i) != std::string::npos); continue;
+      case ')': if (!call.empty()) call.pop_back(); continue;
+      case ',': if (!call.empty() && call.back()) continue; break;
+      default: break;
     }
-    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      double v = 0;
-      auto [p, ec] = std::from_chars(s.data() + i, s.data() + s.size(), v);
-      if (ec != std::errc()) fail("bad number");
-      i = std::size_t(p - s.data());
-      return make(Expr::Node::number, {}, v);
-    }
-    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
-      std::size_t j = i;
-      while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_' ||
-                              s[j] == '.'))
-        ++j;
-      std::string id = s.substr(i, j - i);
-      i = j;
-      if (eat('(')) {
-        static const std::set<std::string> fns{"sqrt", "exp", "log", "log10", "abs",
-                                               "pow",  "min", "max"};
-        if (!fns.count(id)) fail("unknown function '" + id + "' (known: sqrt exp log log10 abs pow min max)");
-        std::vector<NodeP> args;
-        if (!eat(')')) {
-          do args.push_back(sum());
-          while (eat(','));
-          if (!eat(')')) fail("expected ')' or ','");
-        }
-        const std::size_t want = (id == "pow" || id == "min" || id == "max") ? 2 : 1;
-        if (args.size() != want)
-          fail(id + "() takes " + std::to_string(want) + " argument" + (want > 1 ? "s" : ""));
-        return make(Expr::Node::call, std::move(args), 0, id);
-      }
-      names.insert(id);
-      return make(Expr::Node::name, {}, 0, id);
-    }
-    fail(std::string("unexpected '") + c + "'");
+    fail(s, std::string("unexpected '") + c + "'", i);
   }
-};
+}
 
-double eval_node(const Expr::Node& n, const std::function<double(const std::string&)>& look) {
-  auto k = [&](std::size_t j) { return eval_node(*n.kids[j], look); };
-  switch (n.kind) {
-    case Expr::Node::number: return n.value;
-    case Expr::Node::name: return look(n.id);
-    case Expr::Node::neg: return -k(0);
-    case Expr::Node::add: return k(0) + k(1);
-    case Expr::Node::sub: return k(0) - k(1);
-    case Expr::Node::mul: return k(0) * k(1);
-    case Expr::Node::div: return k(0) / k(1);
-    case Expr::Node::pow: return std::pow(k(0), k(1));
-    case Expr::Node::call: {
-      const std::string& f = n.id;
-      if (f == "sqrt") return std::sqrt(k(0));
-      if (f == "exp") return std::exp(k(0));
-      if (f == "log") return std::log(k(0));
-      if (f == "log10") return std::log10(k(0));
-      if (f == "abs") return std::abs(k(0));
-      if (f == "pow") return std::pow(k(0), k(1));
-      if (f == "min") return std::min(k(0), k(1));
-      if (f == "max") return std::max(k(0), k(1));
+[[noreturn]] void fail_parse(const std::string& text, const mu::ParserError& e) {
+  const std::size_t pos = e.GetPos() < 0 ? text.size() : std::size_t(e.GetPos());
+  const std::string tok = e.GetToken();
+  switch (e.GetCode()) {
+    case mu::ecUNEXPECTED_EOF:
+    case mu::ecEMPTY_EXPRESSION: fail(text, "unexpected end of expression", text.size());
+    case mu::ecMISSING_PARENS: fail(text, "expected ')'", text.size());
+    case mu::ecUNEXPECTED_PARENS:
+      if (tok == "(")
+        if (const std::size_t b = name_before(text, pos); b != std::string::npos)
+          fail(text,
+               "unknown function '" + text.substr(b, pos - b) + "' (known: " + kFunctions + ")", b);
+      break;
+    case mu::ecTOO_MANY_PARAMS:
+    case mu::ecTOO_FEW_PARAMS: {
+      const bool two = tok == "pow" || tok == "min" || tok == "max";
+      fail(text, tok + "() takes " + (two ? "2 arguments" : "1 argument"),
+           text.rfind(tok, pos) == std::string::npos ? pos : text.rfind(tok, pos));
     }
+    case mu::ecUNEXPECTED_OPERATOR:
+      if (tok == "-" || tok == "+") {
+        std::size_t j = std::min(pos, text.size());
+        while (j > 0 && std::isspace(static_cast<unsigned char>(text[j - 1]))) --j;
+        if (j > 0 && (text[j - 1] == '-' || text[j - 1] == '+'))
+          fail(text, "two signs in a row (write -(-x), not --x)", pos);
+      }
+      break;
+    default: break;
   }
-  return NAN;
+  if (!tok.empty()) fail(text, "unexpected '" + tok + "'", pos);
+  fail(text, e.GetMsg(), pos);
 }
 
 }  // namespace
@@ -151,15 +121,58 @@ double eval_node(const Expr::Node& n, const std::function<double(const std::stri
 Expr Expr::parse(const std::string& text) {
   Expr e;
   e.text_ = text;
-  Parser p{text, 0, e.names_};
-  e.root_ = p.sum();
-  p.ws();
-  if (p.i != text.size()) p.fail("unexpected trailing text");
+  check_characters(text);
+  e.impl_ = std::make_shared<Impl>();
+  mu::Parser& p = e.impl_->parser;
+  try {
+    p.DefineNameChars(kNameChars);
+    p.ClearConst();
+    p.ClearFun();
+    p.ClearInfixOprt();
+    p.DefineInfixOprt("-", f_neg, mu::prPOW + 1, false);
+    p.DefineInfixOprt("+", f_plus, mu::prPOW + 1, false);
+    p.DefineFun("sqrt", f_sqrt, false);
+    p.DefineFun("exp", f_exp, false);
+    p.DefineFun("log", f_log, false);
+    p.DefineFun("log10", f_log10, false);
+    p.DefineFun("abs", f_abs, false);
+    p.DefineFun("pow", f_pow, false);
+    p.DefineFun("min", f_min, false);
+    p.DefineFun("max", f_max, false);
+    p.EnableOptimizer(false);
+    p.SetVarFactory(new_var, e.impl_.get());
+    p.SetExpr(text);
+    p.Eval();  // muParser parses lazily: this reports syntax errors now
+  } catch (const mu::ParserError& err) {
+    fail_parse(text, err);
+  }
+  e.order_ = e.impl_->order;
+  for (const auto& n : e.order_) {
+    if (!(std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_'))
+      fail(text, "bad number '" + n + "'", e.offset_of(n));
+    e.names_.insert(n);
+  }
   return e;
 }
 
 double Expr::eval(const std::function<double(const std::string&)>& lookup) const {
-  return eval_node(*root_, lookup);
+  if (!impl_) return NAN;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  for (const auto& n : order_) impl_->vars.at(n) = lookup(n);
+  try {
+    return impl_->parser.Eval();
+  } catch (const mu::ParserError& err) {
+    fail_parse(text_, err);
+  }
+}
+
+std::size_t Expr::offset_of(const std::string& name) const {
+  for (std::size_t at = text_.find(name); at != std::string::npos; at = text_.find(name, at + 1)) {
+    const std::size_t end = at + name.size();
+    if ((at == 0 || !name_char(text_[at - 1])) && (end == text_.size() || !name_char(text_[end])))
+      return at;
+  }
+  return 0;
 }
 
 }  // namespace hca::sweep

@@ -104,6 +104,17 @@ void read_variables(Study& st, const toml::table& t, const std::string& file) {
 }
 
 
+// The place of character `offset` of a derived expression in the study file: the string's own
+// place moved right past the quote and `offset` characters when the TOML string holds the
+// expression verbatim on one line ("..." or '...' without escapes), else the string's place.
+SourceLoc at_char(const toml::node& n, SourceLoc w, const std::string& text, std::size_t offset) {
+  const auto& src = n.source();
+  if (src.begin.line == src.end.line && src.end.column > src.begin.column &&
+      std::size_t(src.end.column - src.begin.column) == text.size() + 2)
+    w.column += int(1 + offset);
+  return w;
+}
+
 void read_derive(Study& st, const toml::table& t, const std::string& file,
                  const std::map<std::string, SourceLoc>& swept) {
   std::vector<std::pair<std::string, const toml::node*>> flat;
@@ -126,16 +137,18 @@ void read_derive(Study& st, const toml::table& t, const std::string& file,
     Derived d{key, Expr{}, w};
     try {
       d.expr = Expr::parse(*text);
-    } catch (const std::invalid_argument& e) {
-      fail(w, key, "\"" + *text + "\"", std::string("expression: ") + e.what(),
+    } catch (const ExprError& e) {
+      fail(at_char(*node, w, *text, e.offset), key, "\"" + *text + "\"",
+           std::string("expression: ") + e.what(),
            "numbers, scene keys, variables, + - * / ^ ( ), sqrt exp log log10 abs pow min max");
     }
     for (const auto& name : d.expr.names()) {
+      const SourceLoc wn = at_char(*node, w, *text, d.expr.offset_of(name));
       if (!st.is_variable(name) && !find_param_spec(name))
-        fail(w, key, "\"" + *text + "\"", "the expression uses an unknown name '" + name + "'",
+        fail(wn, key, "\"" + *text + "\"", "the expression uses an unknown name '" + name + "'",
              "scene keys (e.g. sample.width) and the variables declared under [variables]");
       if (st.is_variable(name) && !swept.count(name))
-        fail(w, key, "\"" + *text + "\"", "variable '" + name + "' is given no values",
+        fail(wn, key, "\"" + *text + "\"", "variable '" + name + "' is given no values",
              "sweep it in a [[factor]] (e.g. kind = \"grid\", key = \"" + name + "\")");
     }
     pending.push_back(std::move(d));

@@ -33,6 +33,58 @@ TEST(Expr, ArithmeticAndPrecedence) {
   EXPECT_THROW(Expr::parse("(1"), std::invalid_argument);
 }
 
+TEST(Expr, DottedNamesSignsAndFunctions) {
+  auto look = [](const std::string& n) {
+    if (n == "sample.width") return 0.01;
+    if (n == "loading.strain_rate") return 12.5;
+    if (n == "a_fluid") return 4e6;
+    throw std::out_of_range(n);
+  };
+  auto e = Expr::parse("loading.strain_rate * 1e-3 * sample.width^2 / (4 * a_fluid)");
+  EXPECT_EQ(e.names(), (std::set<std::string>{"a_fluid", "loading.strain_rate", "sample.width"}));
+  EXPECT_EQ(e.eval(look), 12.5 * 1e-3 * (0.01 * 0.01) / (4 * 4e6));  // same IEEE operations
+  EXPECT_EQ(e.offset_of("sample.width"), 29u);
+  const auto num = [](const char* s) {
+    return Expr::parse(s).eval([](const std::string&) { return 0.0; });
+  };
+  EXPECT_EQ(num("2^3^2"), 512);  // right-associative
+  EXPECT_EQ(num("-2^2"), 4);     // a sign binds tighter than ^
+  EXPECT_EQ(num("2^-1"), 0.5);
+  EXPECT_EQ(num("2 * -3 + +1"), -5);
+  EXPECT_DOUBLE_EQ(num("log(exp(2)) + log10(1000) + abs(-1) + sqrt(16)"), 2 + 3 + 1 + 4);
+  EXPECT_EQ(num("pow(2, 10) + min(1, 2) + max(1, 2)"), 1024 + 1 + 2);
+  EXPECT_TRUE(std::isinf(num("1 / 0")));
+  // No built-in constants: pi and _pi are names like any other.
+  EXPECT_EQ(Expr::parse("2 * _pi + pi").names(), (std::set<std::string>{"_pi", "pi"}));
+  EXPECT_THROW(e.eval([](const std::string&) -> double { throw std::out_of_range("x"); }),
+               std::out_of_range);
+}
+
+TEST(Expr, ErrorsNameTheCharacter) {
+  auto err = [](const std::string& s) -> std::pair<std::size_t, std::string> {
+    try {
+      Expr::parse(s);
+    } catch (const ExprError& e) {
+      return {e.offset, e.what()};
+    }
+    return {std::string::npos, "no error"};
+  };
+  EXPECT_EQ(err("sample.width / (10"),
+            (std::pair<std::size_t, std::string>{
+                18, "expected ')' at character 19 of \"sample.width / (10\""}));
+  EXPECT_EQ(err("1 +").first, 3u);
+  EXPECT_EQ(err("2 * foo(1)").first, 4u);
+  EXPECT_NE(err("2 * foo(1)").second.find("unknown function 'foo'"), std::string::npos);
+  EXPECT_NE(err("min(1, 2, 3)").second.find("min() takes 2 arguments"), std::string::npos);
+  EXPECT_EQ(err("1 < 2").first, 2u);  // muParser extras are not part of the grammar
+  EXPECT_EQ(err("x = 3").first, 2u);
+  EXPECT_EQ(err("1 ? 2 : 3").first, 2u);
+  EXPECT_EQ(err("1, 2").first, 1u);
+  EXPECT_EQ(err("sample.width)").first, 12u);
+  EXPECT_NE(err("- -x").second.find("two signs in a row"), std::string::npos);
+  EXPECT_EQ(err("").first, 0u);
+}
+
 TEST(Expand, NoFactorsIsOnePoint) {
   const auto d = expand_text("none", "");
   ASSERT_EQ(d.points.size(), 1u);
