@@ -104,6 +104,17 @@ void read_variables(Study& st, const toml::table& t, const std::string& file) {
 }
 
 
+// The place of character `offset` of a derived expression in the study file: the string's own
+// place moved right past the quote and `offset` characters when the TOML string holds the
+// expression verbatim on one line ("..." or '...' without escapes), else the string's place.
+SourceLoc at_char(const toml::node& n, SourceLoc w, const std::string& text, std::size_t offset) {
+  const auto& src = n.source();
+  if (src.begin.line == src.end.line && src.end.column > src.begin.column &&
+      std::size_t(src.end.column - src.begin.column) == text.size() + 2)
+    w.column += int(1 + offset);
+  return w;
+}
+
 void read_derive(Study& st, const toml::table& t, const std::string& file,
                  const std::map<std::string, SourceLoc>& swept) {
   std::vector<std::pair<std::string, const toml::node*>> flat;
@@ -126,16 +137,18 @@ void read_derive(Study& st, const toml::table& t, const std::string& file,
     Derived d{key, Expr{}, w};
     try {
       d.expr = Expr::parse(*text);
-    } catch (const std::invalid_argument& e) {
-      fail(w, key, "\"" + *text + "\"", std::string("expression: ") + e.what(),
+    } catch (const ExprError& e) {
+      fail(at_char(*node, w, *text, e.offset), key, "\"" + *text + "\"",
+           std::string("expression: ") + e.what(),
            "numbers, scene keys, variables, + - * / ^ ( ), sqrt exp log log10 abs pow min max");
     }
     for (const auto& name : d.expr.names()) {
+      const SourceLoc wn = at_char(*node, w, *text, d.expr.offset_of(name));
       if (!st.is_variable(name) && !find_param_spec(name))
-        fail(w, key, "\"" + *text + "\"", "the expression uses an unknown name '" + name + "'",
+        fail(wn, key, "\"" + *text + "\"", "the expression uses an unknown name '" + name + "'",
              "scene keys (e.g. sample.width) and the variables declared under [variables]");
       if (st.is_variable(name) && !swept.count(name))
-        fail(w, key, "\"" + *text + "\"", "variable '" + name + "' is given no values",
+        fail(wn, key, "\"" + *text + "\"", "variable '" + name + "' is given no values",
              "sweep it in a [[factor]] (e.g. kind = \"grid\", key = \"" + name + "\")");
     }
     pending.push_back(std::move(d));
@@ -238,6 +251,26 @@ Study read_study(const std::string& path) {
          "TOML syntax error: " + std::string(e.description()), "valid TOML (see docs/sweep.md)");
   }
   const std::string dir = std::filesystem::path(path).parent_path().string();
+  if (!root.contains("base")) {
+    // A scene file given where a study belongs: its top-level tables are scene tables.
+    const toml::node* first = nullptr;  // the scene table that comes first in the file
+    std::string first_name;
+    for (const auto& [k, v] : root) {
+      const std::string table(k.str());
+      bool scene_table = false;
+      for (const auto& p : param_specs())
+        if (p.key.rfind(table + ".", 0) == 0) scene_table = true;
+      if (scene_table && (!first || v.source().begin.line < first->source().begin.line)) {
+        first = &v;
+        first_name = table;
+      }
+    }
+    if (first)
+        fail(loc_of(*first, path), "[" + first_name + "]", "",
+             "this is a scene file (it has scene tables and no base), not a study",
+             "run it with `hca run " + path + "`, or write a study with base = \"" +
+                 std::filesystem::path(path).filename().string() + "\" and [[factor]] tables (docs/sweep.md)");
+  }
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     if (key != "study" && key != "base" && key != "factor" && key != "derive" && key != "variables")
