@@ -8,6 +8,8 @@
 #include <cassert>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "engine/simulation.hpp"
 
 namespace hca {
@@ -140,11 +142,20 @@ void Simulation::setup_fluid() {
     conductance_sum_[p_.j[q]] += p_.conductance[q];
   }
   fluid_dt_bound_ = explicit_bound();
-  const int n_sub = int(std::ceil(dt_ / (f.substep_safety * fluid_dt_bound_)));
+  // sub-steps in floating point: the ratio overflows an int for large k or tiny safety factors
+  const double n_needed = std::ceil(dt_ / (f.substep_safety * fluid_dt_bound_));
   std::string mode = f.filtration;
-  if (mode == "auto") mode = n_sub > 40 ? "implicit" : "explicit";
+  if (mode == "auto") mode = n_needed > 40 ? "implicit" : "explicit";
+  if (mode == "explicit" && !(n_needed <= kMaxExplicitSubsteps))
+    throw InputError(SourceLoc{scene_.file, 0, 0}, "fluid.filtration", "\"explicit\"",
+                     fmt::format("needs {:.3g} sub-steps per mechanical step (dt = {:.3g} s, explicit "
+                                 "bound {:.3g} s x fluid.substep_safety = {})",
+                                 n_needed, dt_, fluid_dt_bound_, f.substep_safety),
+                     fmt::format("at most {} sub-steps: fluid.filtration = \"implicit\" or \"auto\", "
+                                 "a smaller permeability or a larger fluid.substep_safety",
+                                 kMaxExplicitSubsteps));
   stages_.implicit_filtration = mode == "implicit";
-  stages_.filtration_substeps = stages_.implicit_filtration ? 1 : std::max(1, n_sub);
+  stages_.filtration_substeps = stages_.implicit_filtration ? 1 : std::max(1, int(n_needed));
   if (stages_.implicit_filtration) setup_implicit();
 }
 
@@ -192,13 +203,13 @@ void Simulation::filtration() {
     // the explicit bound follows the storage, which shrinks where pores close (a crushed element
     // after failure): re-derive it every step, and take a backward-Euler step instead when it
     // would need more than 8x the set-up sub-steps
-    const int n = int(std::ceil(dt_ / (scene_.fluid->substep_safety * explicit_bound())));
-    if (n > 8 * stages_.filtration_substeps) {
+    const double n_needed = std::ceil(dt_ / (scene_.fluid->substep_safety * explicit_bound()));
+    if (!(n_needed <= 8.0 * stages_.filtration_substeps)) {
       if (!implicit_) setup_implicit();
       filtration_implicit();
       ++fluid_.implicit_fallback_steps;
     } else {
-      filtration_explicit(std::max(n, stages_.filtration_substeps));
+      filtration_explicit(std::max(int(n_needed), stages_.filtration_substeps));
     }
   }
   hold_reservoirs();
@@ -285,6 +296,7 @@ void Simulation::filtration_implicit() {
   im.cg.compute(im.A);
   im.x += im.cg.solve(im.rhs);
   fluid_.implicit_iterations += im.cg.iterations();
+  if (im.cg.info() != Eigen::Success || !std::isfinite(im.cg.error())) ++fluid_.implicit_unconverged_steps;
   double inflow = 0;
   for (std::size_t q = 0; q < P; ++q) {
     const auto i = p_.i[q], j = p_.j[q];

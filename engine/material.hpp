@@ -18,7 +18,8 @@ struct Material {
   double pore_pressure_factor = 0.1;        // b
   double internal_friction = 0.57;          // beta
   double dilatancy = 0.36;                  // Lambda
-  double yield_stress_Pa = 21.7e6;          // Y
+  double yield_stress_Pa = 21.7e6;          // Y0, the initial yield stress
+  double hardening_modulus_Pa = 0;          // h: Y = Y0 + h gamma_p
   double contact_friction = 0.5;            // mu
   int post_failure = 0;                     // law::PostFailure: 0 effective, 1 total, 2 none
   bool plasticity = false;

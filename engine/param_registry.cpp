@@ -64,12 +64,18 @@ void add_material(std::vector<ParamSpec>& v, const std::string& t) {
   v.push_back(positive(t + ".compressive_strength", "Pa", "uniaxial compressive strength sigma_c"));
   v.push_back(real(t + ".strength_ratio", "-", 1.0, inf, false, "lambda = sigma_c / sigma_t"));
   v.push_back(real(t + ".porosity", "-", 0.0, 1.0, true, "initial porosity phi0"));
-  v.push_back(nonneg(t + ".permeability", "m^2", "permeability k (0 = undrained)"));
+  // above 1e-3 m^2 (far past any rock, and past Darcy flow) the implicit filtration solve cannot
+  // meet its tolerance: at 1e20 m^2 it missed it in every step
+  v.push_back(real(t + ".permeability", "m^2", 0.0, 1e-3, false,
+                   "permeability k (0 = undrained; at most 1e-3)"));
   v.push_back(real(t + ".pore_pressure_factor", "-", 0.0, 1.0, false,
                    "b: weight of pore pressure in the yield and fracture criteria"));
   v.push_back(nonneg(t + ".internal_friction", "-", "beta of the Mises-Schleicher yield criterion"));
   v.push_back(nonneg(t + ".dilatancy", "-", "Lambda of the Nikolaevskiy flow rule"));
-  v.push_back(positive(t + ".yield_stress", "Pa", "Y of the yield criterion"));
+  v.push_back(positive(t + ".yield_stress", "Pa", "Y0, the initial yield stress of the yield criterion"));
+  v.push_back(nonneg(t + ".hardening_modulus", "Pa",
+                     "h: linear strain hardening of the yield stress, Y = Y0 + h gamma_p (0: ideal)"));
+  v.back().identity_neutral = "0.0";
   v.push_back(nonneg(t + ".contact_friction", "-", "Coulomb friction mu of unlinked pairs"));
   v.push_back(text(t + ".post_failure", {"effective", "total", "none"},
                    "what a broken pair carries: compression and friction on the effective stress "

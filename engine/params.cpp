@@ -186,6 +186,11 @@ ParamSet read_scene_file(const std::string& path) {
   set.file = path;
   if (!std::filesystem::exists(path))
     throw InputError(SourceLoc{path, 0, 0}, "", "", "scene file not found", "a readable TOML file");
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(SourceLoc{path, 0, 0}, "", "",
+                     std::filesystem::is_directory(path) ? "is a directory, not a scene file"
+                                                         : "is not a regular file",
+                     "a readable TOML file");
   toml::table root;
   try {
     root = toml::parse_file(path);

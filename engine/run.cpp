@@ -87,6 +87,10 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   const double profile_dt = scene.limits.profile_every_time;
   double next_profile_time = profile_dt;
 
+  FieldSnapshot peak_snapshot;
+  bool peak_armed = false;  // a new peak was reached and not yet captured
+  double next_progress = opt.progress_every_s;
+
   auto record = [&]() {
     std::vector<double> row;
     row.reserve(columns.size() + 1);
@@ -101,6 +105,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     const Reading now = protocol.reading(sim);
     const double strain = now.strain, stress = now.stress;
     if (stress > peak) {
+      peak_armed = opt.snapshot_at_peak && opt.on_snapshot;
       peak = stress;
       strain_at_peak = strain;
       at_peak.strain = strain;
@@ -129,8 +134,19 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
       first_failure = stress;
       first_failure_strain = strain;
     }
+    if (peak_armed && stress < (1 - 1e-3) * peak) {
+      peak_snapshot = sim.snapshot("peak");
+      peak_armed = false;
+    }
     const std::int64_t n = sim.steps();
     if (n % every == 0) record();
+    if (opt.on_progress && n % 256 == 0) {
+      const double w = std::chrono::duration<double>(clock::now() - t0).count();
+      if (w >= next_progress) {
+        opt.on_progress({strain, stress, sim.time(), w, double(n) / w, n});
+        next_progress = w + opt.progress_every_s;
+      }
+    }
     while (opt.on_snapshot && next_snapshot < opt.snapshot_strains.size() &&
            strain >= opt.snapshot_strains[next_snapshot]) {
       opt.on_snapshot(sim.snapshot(fmt::format("strain_{:.6g}", opt.snapshot_strains[next_snapshot])));
@@ -177,6 +193,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   }
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
   record();
+  if (!peak_snapshot.label.empty()) opt.on_snapshot(std::move(peak_snapshot));
   if (opt.on_snapshot) opt.on_snapshot(sim.snapshot("end"));
 
   const auto& en = sim.energy();
@@ -223,6 +240,9 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     res.outcomes["implicit_filtration_iterations"] = fl.implicit_iterations;
     res.outcomes["filtration_max_substeps"] = fl.max_substeps;
     res.outcomes["filtration_implicit_fallback_steps"] = fl.implicit_fallback_steps;
+    // events that must not pass unnoticed: counted and reported with the outcomes
+    res.outcomes["filtration_unconverged_steps"] = fl.implicit_unconverged_steps;
+    res.outcomes["pressure_no_root_element_steps"] = fl.pressure_no_root;
   }
   res.summary = {{"run_id", run_id(scene)},
                  {"scene", scene.resolved},
@@ -234,8 +254,17 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   if (!opt.out_dir.empty()) {
     std::filesystem::create_directories(opt.out_dir);
     write_series_csv(opt.out_dir / "series.csv", res.series);
-    std::ofstream(opt.out_dir / "summary.json") << res.summary.dump(2) << "\n";
     write_profiles_csv(opt.out_dir / "profiles.csv", profiles);
+    // the summary last, written whole under a temporary name and renamed: a summary.json beside
+    // the other files is always this run's, complete
+    const auto summary = opt.out_dir / "summary.json", tmp = opt.out_dir / "summary.json.tmp";
+    {
+      std::ofstream f(tmp);
+      f << res.summary.dump(2) << "\n";
+      f.close();
+      if (!f) throw std::runtime_error("cannot write " + tmp.string());
+    }
+    std::filesystem::rename(tmp, summary);
   }
   return res;
 }

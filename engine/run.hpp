@@ -31,6 +31,16 @@ struct RunOptions {
   // and once at the end.
   std::vector<double> snapshot_strains;
   std::function<void(FieldSnapshot)> on_snapshot;
+  // Also a snapshot labelled "peak": the state the first time the stress has fallen 0.1% below
+  // its running peak (a higher peak later replaces it), handed over at the end of the run.
+  bool snapshot_at_peak = false;
+  // Called about every `progress_every_s` of wall time with the run's progress.
+  struct Progress {
+    double strain, stress, time_s, wall_s, steps_per_s;
+    std::int64_t steps;
+  };
+  std::function<void(const Progress&)> on_progress;
+  double progress_every_s = 0.5;
 };
 
 struct RunResult {

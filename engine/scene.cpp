@@ -26,6 +26,7 @@ Material read_material(SceneReader& g, const std::string& t) {
   m.internal_friction = g.real(t + ".internal_friction", 0.57);
   m.dilatancy = g.real(t + ".dilatancy", 0.36);
   m.yield_stress_Pa = g.real(t + ".yield_stress", 21.7e6);
+  m.hardening_modulus_Pa = g.real(t + ".hardening_modulus", 0);
   m.contact_friction = g.real(t + ".contact_friction", 0.5);
   const std::string pf = g.text(t + ".post_failure", "effective");
   m.post_failure = pf == "total" ? 1 : pf == "none" ? 2 : 0;  // law::PostFailure
@@ -50,6 +51,10 @@ Material read_material(SceneReader& g, const std::string& t) {
 }
 
 }  // namespace
+
+double stable_dt_safety(double zeta) {
+  return 0.4 * (std::sqrt(1 + 9 * zeta * zeta) - 3 * zeta);
+}
 
 double p_wave_speed(const Material& m, Plane plane) {
   const double G = m.shear_modulus_Pa, K = m.bulk_modulus_Pa, rho = m.density_kg_m3;
@@ -150,6 +155,23 @@ Scene resolve_scene(const ParamSet& given) {
                        : damping == "local"      ? Damping::local
                                                  : Damping::none;
   s.numerics.damping_ratio = g.real("numerics.damping_ratio", 0.1);
+  {
+    // the explicit step's stable bound with the pair dashpots (docs/model.md "Time step"): measured
+    // limits 0.45+ (zeta = 0.1), 0.25-0.3 (0.3), 0.15-0.2 (0.5), 0.08-0.1 (1.0), about 0.5 undamped;
+    // beyond them a run can shatter at a tiny stress and still end "ok". The bound is the form of
+    // a damped oscillator's limit, sqrt(1 + x^2) - x, fitted below every measured limit.
+    const double zeta =
+        s.numerics.damping == Damping::pair_viscous ? s.numerics.damping_ratio : 0.0;
+    const double bound = stable_dt_safety(zeta);
+    if (s.numerics.dt_safety > bound)
+      throw InputError(g.where(g.given("numerics.dt_safety") ? "numerics.dt_safety"
+                                                             : "numerics.damping_ratio"),
+                       "numerics.dt_safety", fmt::format("{}", s.numerics.dt_safety),
+                       fmt::format("is above the stable bound {:.3g} for pair damping ratio {}", bound,
+                                   zeta),
+                       "numerics.dt_safety <= 0.4 (sqrt(1 + (3 zeta)^2) - 3 zeta), zeta = "
+                       "numerics.damping_ratio with pair_viscous damping (0 otherwise)");
+  }
 
   s.limits.stop_drop_fraction = g.real("run.stop_drop_fraction", 0.7);
   s.limits.max_strain = g.real("run.max_strain", 0.02);
@@ -161,6 +183,18 @@ Scene resolve_scene(const ParamSet& given) {
   s.limits.max_wall_s = g.real("output.max_wall_s", 0);
   if (!given.has("output.max_wall_s")) s.resolved.erase("output.max_wall_s");
   return s;
+}
+
+void refuse_fluid_keys_on_dry_scene(const ParamSet& given) {
+  if (given.has_table("fluid")) return;
+  // keys that act only through the pore fluid have no effect in a dry scene: say so
+  for (const char* key : {"solid.permeability", "solid.porosity", "solid.pore_pressure_factor",
+                          "solid.grain_bulk_modulus"})
+    if (const Param* p = given.find(key))
+      throw InputError(p->where, key, to_string(p->value),
+                       "acts only through the pore fluid, and this scene is dry (no [fluid] table)",
+                       "a [fluid] table (e.g. fluid.viscosity = 1e-3) to saturate the sample, "
+                       "or remove the key");
 }
 
 nlohmann::json identity_json(const Scene& scene) {

@@ -85,6 +85,9 @@ struct Scene {
 };
 
 Scene resolve_scene(const ParamSet& given);
+// `hca run`: refuses the solid keys that act only through the pore fluid (permeability, porosity,
+// b, Ks) when the scene is dry (they would have no effect). Studies do not call it yet.
+void refuse_fluid_keys_on_dry_scene(const ParamSet& given);
 // Keys that enter the run id (physics and numerics; output keys excluded), canonical order.
 nlohmann::json identity_json(const Scene& scene);
 // Hex digest of the canonical identity JSON and kModelVersion.
@@ -93,5 +96,7 @@ std::string sha256_hex(const std::string& text);
 
 // P-wave speed of the plane closure (verification.md sec. 1) and the element-size based dt.
 double p_wave_speed(const Material& m, Plane plane);
+// The largest stable numerics.dt_safety for a pair damping ratio zeta (0: undamped or local).
+double stable_dt_safety(double zeta);
 
 }  // namespace hca

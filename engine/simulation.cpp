@@ -110,7 +110,7 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
     ElementLaws L{law::PlaneStrainClosure(m), law::PlaneStressClosure(m), m.many_body_c,
                   law::PoreFluidElement{},
                   law::Nikolaevskiy{m.shear_modulus_Pa, m.bulk_modulus_Pa, m.internal_friction,
-                                    m.dilatancy, m.yield_stress_Pa},
+                                    m.dilatancy, m.yield_stress_Pa, m.hardening_modulus_Pa},
                   law::DruckerPrager{m.strength_ratio}, m.pore_pressure_factor, m.biot_a};
     if (stages_.fluid) L.pore = pore_fluid_law(m);
     laws_.push_back(L);

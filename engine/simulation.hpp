@@ -59,7 +59,13 @@ struct FluidLedger {
   std::int64_t implicit_iterations = 0;
   std::int64_t max_substeps = 0;      // explicit filtration: most sub-steps one step needed
   std::int64_t implicit_fallback_steps = 0;  // steps that needed > 8x the set-up sub-steps
+  std::int64_t implicit_unconverged_steps = 0;  // implicit solves that missed their tolerance
+  std::int64_t pressure_no_root = 0;  // element updates whose pressure equation had no root
 };
+
+// Most explicit filtration sub-steps per mechanical step; beyond it the scheme is refused (use
+// the implicit one).
+inline constexpr int kMaxExplicitSubsteps = 10000;
 
 struct EnergyLedger {
   double internal_work = 0;  // work of pair forces on relative displacements (stored energy)

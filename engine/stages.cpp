@@ -163,7 +163,7 @@ void Simulation::pair_increments() {
 template <bool PlaneStrain, bool Fluid, bool Uniform>
 void Simulation::element_strain_impl() {
   const ElementLaws uniform = laws_[0];  // the uniform path reads the one material's laws once
-  std::int64_t floored = 0;
+  std::int64_t floored = 0, no_root = 0;
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {
     const ElementLaws& L = Uniform ? uniform : laws_of(i);
@@ -197,6 +197,7 @@ void Simulation::element_strain_impl() {
         e_.pore_volume[i] = u.v_pore;
         e_.floored[i] = std::uint8_t(u.floored);
         floored += std::int64_t(u.floored);
+        no_root += std::int64_t(u.no_root);
         if (u.floored && fluid_.first_floor_time_s < 0) {
           fluid_.first_floor_time_s = time_;
           fluid_.first_floor_x_m = e_.x[i];
@@ -215,6 +216,7 @@ void Simulation::element_strain_impl() {
   if constexpr (Fluid) {
     fluid_.floored_elements = floored;
     fluid_.ever_floored += floored;
+    fluid_.pressure_no_root += no_root;
   }
 }
 template void Simulation::element_strain_impl<true, true, true>();
@@ -322,8 +324,8 @@ void Simulation::plasticity_impl() {
     const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], szz, e_.sxy[i]);
     const double tau = inv.eq_Pa / std::sqrt(3.0);
     const double bP = fluid ? b * (e_.pore_pressure[i] - P0) : 0.0;
-    const auto r = strain ? rule.plane_strain(inv.mean_Pa, tau, bP)
-                          : rule.plane_stress(inv.mean_Pa, tau, bP);
+    const auto r = strain ? rule.plane_strain(inv.mean_Pa, tau, bP, e_.gamma_p[i])
+                          : rule.plane_stress(inv.mean_Pa, tau, bP, e_.gamma_p[i]);
     e_.ret_m[i] = r.M;
     e_.ret_mean_tr[i] = inv.mean_Pa;
     e_.ret_mean_fin[i] = r.mean_fin_Pa;

@@ -58,6 +58,7 @@ struct PoreFluidElement {
 
   struct Update {
     double dP, v_pore, floored;
+    bool no_root = false;  // the pressure equation had no root (fixed-strain gain >= 1): dP = 0
   };
   // Pores never close completely: V_pore >= 1e-3 V (the stress rule can drive it to zero in a
   // crushed element after failure; the floor keeps the state finite and is counted).
@@ -105,7 +106,7 @@ struct PoreFluidElement {
     }
     const double vp = A + B * dP;
     if (vp < vmin) floored = true;
-    return {dP, std::max(vmin, vp), floored ? 1.0 : 0.0};
+    return {dP, std::max(vmin, vp), floored ? 1.0 : 0.0, disc < 0 || !(b != 0)};
   }
   // Fixed-strain storage ds = d m / d P (kg/Pa): how much mass a pressure rise takes up, feedback
   // included (rule "stress": (1 - g) rho V_pore / K_fl).

@@ -84,6 +84,19 @@ TEST(Nikolaevskiy, PlaneStrainReturnLandsOnSurface) {
   EXPECT_FALSE(rule.plane_strain(-10e6, 22e6, 0).yielded);         // f = -1 MPa: elastic
 }
 
+TEST(Nikolaevskiy, HardeningRaisesTheYieldStressAndSlowsTheFlow) {
+  // h = 2 GPa, gamma_p = 1e-3 already: Y = 20 + 2 = 22 MPa; trial mean -10, tau 40 MPa:
+  // f = 0.3(-10) + 40 - 22 = 15 MPa, d gamma_p = 15 MPa / (G + beta Lambda K + h)
+  const law::Nikolaevskiy rule{5e9, 12e9, 0.3, 0.4, 20e6, 2e9};
+  EXPECT_NEAR(rule.yield_stress(1e-3), 22e6, 1e-6);
+  const auto r = rule.plane_strain(-10e6, 40e6, 0, 1e-3);
+  ASSERT_TRUE(r.yielded);
+  const double dg = 15e6 / (5e9 + 0.3 * 0.4 * 12e9 + 2e9);
+  EXPECT_NEAR(r.d_gamma_p, dg, 1e-18);
+  // consistency: on the hardened surface after the return
+  EXPECT_NEAR(rule.yield(r.mean_fin_Pa, r.M * 40e6, 0, 1e-3 + dg), 0, 1e-6);
+}
+
 TEST(Nikolaevskiy, PlaneStressScalesToSurface) {
   const law::Nikolaevskiy rule{5e9, 12e9, 0.0, 0.0, 20e6};
   const auto r = rule.plane_stress(-20e6, 60e6 / std::sqrt(3.0), 0);

@@ -48,13 +48,17 @@ void expect_same_state(const Simulation& a, const Simulation& b) {
     ASSERT_EQ(ea.sxx[i], eb.sxx[i]) << i;
     ASSERT_EQ(ea.syy[i], eb.syy[i]) << i;
     ASSERT_EQ(ea.sxy[i], eb.sxy[i]) << i;
-    if (!ea.szz.empty()) ASSERT_EQ(ea.szz[i], eb.szz[i]) << i;
+    if (!ea.szz.empty()) {
+      ASSERT_EQ(ea.szz[i], eb.szz[i]) << i;
+    }
     if (!ea.pore_pressure.empty()) {
       ASSERT_EQ(ea.pore_pressure[i], eb.pore_pressure[i]) << i;
       ASSERT_EQ(ea.fluid_mass[i], eb.fluid_mass[i]) << i;
       ASSERT_EQ(ea.pore_volume[i], eb.pore_volume[i]) << i;
     }
-    if (!ea.gamma_p.empty()) ASSERT_EQ(ea.gamma_p[i], eb.gamma_p[i]) << i;
+    if (!ea.gamma_p.empty()) {
+      ASSERT_EQ(ea.gamma_p[i], eb.gamma_p[i]) << i;
+    }
   }
   const auto &pa = a.pairs(), &pb = b.pairs();
   for (std::size_t k = 0; k < pa.size(); ++k) {

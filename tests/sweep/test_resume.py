@@ -54,10 +54,10 @@ T.same_table(T.results(db), T.results(ref), "killed+resumed vs uninterrupted res
 r = T.hca("sweep", study, "--db", db)
 assert "0 to run" in r.stderr
 # A changed study that drops stored runs is refused (exit 2, nothing rewritten) unless --force (a
-# study that only grows continues: test_grow.py). Porosity 0.1 is the default, so 0.2 and 0.3 give
-# every point new physics.
+# study that only grows continues: test_grow.py). The strength ratio 3 is the default, so 2.5 and
+# 3.5 give every point new physics (a dry scene: a fluid-only key such as the porosity is refused).
 with open(study, "a") as f:
-    f.write('[[factor]]\nkind = "grid"\nkey = "solid.porosity"\nvalues = [0.2, 0.3]\n')
+    f.write('[[factor]]\nkind = "grid"\nkey = "solid.strength_ratio"\nvalues = [2.5, 3.5]\n')
 r = T.hca("sweep", study, "--db", db, check=False)
 assert r.returncode == 2 and "the study changed since its sweep started" in r.stderr, r.stderr
 assert T.query(db, "SELECT COUNT(*) FROM points")[0][0] == total
