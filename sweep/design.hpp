@@ -26,7 +26,9 @@ struct Design {
   std::vector<std::size_t> run_points;  // index of the first point of each distinct run
 };
 
-inline constexpr std::size_t kMaxPoints = 1'000'000;
+// The most points a design may hold. An expanded point (its resolved scene included) costs about
+// 7 KB, so a design stays under about 0.7 GB; larger studies are split (docs/sweep.md).
+inline constexpr std::size_t kMaxPoints = 100'000;
 
 Design expand(const Study& study);
 

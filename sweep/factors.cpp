@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "sweep/design.hpp"
 #include "sweep/study.hpp"
 
 namespace hca::sweep {
@@ -61,6 +62,16 @@ std::int64_t count_of(const toml::node& n, const std::string& file, const std::s
   return *i;
 }
 
+
+// A factor's level count is checked against the design's cap before its levels are allocated
+// (each point of an expanded design costs about 7 KB: docs/sweep.md, "Size of a design").
+void check_levels(const SourceLoc& w, const std::string& kind, const std::string& key, std::int64_t n) {
+  if (n > std::int64_t(kMaxPoints))
+    fail(w, key, std::to_string(n),
+         fmt::format("a {} factor of {} levels is too large (a design holds at most {} points, about 7 KB of "
+                     "memory each)", kind, n, kMaxPoints),
+         fmt::format("at most {} levels (fewer, or split the study into several studies)", kMaxPoints));
+}
 
 // A mapping from the unit interval to [lo, hi] for sampled factors.
 struct Range {
@@ -144,6 +155,7 @@ void read_grid(const Study& st, const toml::table& t, const std::string& file, F
     if (!a) fail(loc_of(*vals, file), *key, "", "values must be an array", "values = [1, 10, 100]");
     if (a->empty())
       fail(loc_of(*vals, file), *key, "[]", "empty axis", "give at least one value");
+    check_levels(loc_of(*vals, file), "grid", *key, std::int64_t(a->size()));
     for (const auto& n : *a) f.levels.push_back({{*key, value_for(st, *key, n, file), loc_of(n, file)}});
     return;
   }
@@ -158,7 +170,7 @@ void read_grid(const Study& st, const toml::table& t, const std::string& file, F
     fail(w, *key, "", std::string(name) + " needs a real-valued key", "values = [...] for integer, text or boolean keys");
   const double lo = number_of(*a->get(0), file, *key), hi = number_of(*a->get(1), file, *key);
   const std::int64_t n = count_of(*a->get(2), file, *key + " (" + name + " n)", 1);
-  if (n > 100000) fail(w, *key, std::to_string(n), "too many values", "n <= 100000");
+  check_levels(loc_of(*a->get(2), file), "grid", *key + " (" + name + " n)", n);
   if (log && !(lo > 0 && hi > 0))
     fail(w, *key, fmt::format("[{}, {}, {}]", lo, hi, n), "logspace needs positive ends", "0 < lo, 0 < hi");
   for (std::int64_t i = 0; i < n; ++i) {
@@ -245,6 +257,7 @@ void read_points_csv(const Study& st, const std::string& path, const SourceLoc& 
     if (cells.size() != f.keys.size())
       fail(SourceLoc{path, ln, 1}, "", "", fmt::format("{} cells, header has {}", cells.size(), f.keys.size()),
            "one value per header column");
+    check_levels(SourceLoc{path, ln, 1}, "points", "csv", std::int64_t(f.levels.size()) + 1);
     Level l;
     for (std::size_t k = 0; k < cells.size(); ++k) {
       const SourceLoc cw{path, ln, cells[k].second};
@@ -297,6 +310,7 @@ void read_points(const Study& st, const toml::table& t, const std::string& file,
   }
   if (f.keys.empty()) fail(loc_of(*kn, file), "keys", "[]", "no keys", "at least one key");
   if (vn->as_array()->empty()) fail(loc_of(*vn, file), "values", "[]", "empty point list", "at least one point");
+  check_levels(loc_of(*vn, file), "points", "values", std::int64_t(vn->as_array()->size()));
   for (const auto& row : *vn->as_array()) {
     const auto* r = row.as_array();
     if (!r || r->size() != f.keys.size())
@@ -314,7 +328,7 @@ void read_sample(const Study& st, const toml::table& t, const std::string& file,
   const toml::node* nn = t.get("n");
   if (!nn) fail(here, "n", "", f.kind + " needs the number of samples", "n = 16");
   const std::int64_t n = count_of(*nn, file, "n", 1);
-  if (n > 1000000) fail(loc_of(*nn, file), "n", std::to_string(n), "too many samples", "n <= 1000000");
+  check_levels(loc_of(*nn, file), f.kind, "n", n);
   std::int64_t seed = 0;
   if (const auto* sn = t.get("seed")) seed = count_of(*sn, file, "seed", 0);
   else if (f.kind == "lhs")
@@ -367,6 +381,7 @@ void read_replicates(const Study& st, const toml::table& t, const std::string& f
     const auto* a = s->as_array();
     if (!a) fail(loc_of(*s, file), "seeds", "", "seeds must be an array", "seeds = [1, 2, 3]");
     if (a->empty()) fail(loc_of(*s, file), "seeds", "[]", "empty axis", "give at least one seed");
+    check_levels(loc_of(*s, file), "replicates", "seeds", std::int64_t(a->size()));
     for (const auto& n : *a)
       f.levels.push_back({{"scene.seed", value_for(st, "scene.seed", n, file), loc_of(n, file)}});
     return;
@@ -374,6 +389,7 @@ void read_replicates(const Study& st, const toml::table& t, const std::string& f
   const toml::node* nn = t.get("n");
   if (!nn) fail(here, "n", "", "replicates need a count", "n = 3 (seeds first_seed .. first_seed+n-1)");
   const std::int64_t n = count_of(*nn, file, "n", 1);
+  check_levels(loc_of(*nn, file), "replicates", "n", n);
   std::int64_t first = 1;
   if (const Param* p = st.base.find("scene.seed")) first = std::get<std::int64_t>(p->value);
   if (const auto* fs = t.get("first_seed")) first = count_of(*fs, file, "first_seed", 0);

@@ -1,5 +1,6 @@
 // Reading a study file: [study] settings, the base scene, [variables], [[factor]]s and [derive].
 #include "sweep/study.hpp"
+#include "sweep/design.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -322,8 +323,17 @@ Study read_study(const std::string& path) {
     const auto* arr = fn->as_array();
     if (!arr || !arr->is_array_of_tables())
       fail(loc_of(*fn, path), "factor", "", "factors are an array of tables", "[[factor]] (double brackets)");
+    std::size_t product = 1;
     for (const auto& node : *arr) {
       Factor f = read_factor(st, *node.as_table(), path, dir);
+      // The design's size is known before it is expanded: refused here, before any point exists.
+      product *= f.levels.size();  // each factor <= kMaxPoints levels, so no overflow before the check
+      if (product > kMaxPoints)
+        fail(f.where, "factor", std::to_string(f.levels.size()) + " levels",
+             fmt::format("with this {} factor the design has {} points, more than the {} a design may hold "
+                         "(about 7 KB of memory each)", f.kind, product, kMaxPoints),
+             fmt::format("at most {} points in all (the product of the factors' level counts): fewer levels, or "
+                         "split the study", kMaxPoints));
       for (const auto& k : f.keys) {
         if (auto it = swept.find(k); it != swept.end())
           fail(f.where, k, "", "is already varied by the factor at " + it->second.str(),
