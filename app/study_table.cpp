@@ -151,6 +151,14 @@ std::string study_output_prefix(const std::string& study, const std::string& nam
 
 void record_study_fit(const std::string& study, const nlohmann::json& fit, const nlohmann::json& selection) {
   const std::string db = study_db(study);
+  if (!sweep::writable_store(db)) {
+    // A store read from a read-only place (an archive, another user's results): the fit is shown,
+    // and said not to be recorded.
+    std::cerr << fmt::format("hca: note: {} is read-only here: the fit is not recorded in it (no fit JSON next to "
+                             "it either; --json FILE keeps the result)\n",
+                             db);
+    return;
+  }
   const std::string name = selection.value("name", "fit-" + selection.value("law", std::string("law")));
   const fs::path json_path = fs::path(study_output_prefix(study, name + ".json"));
   {

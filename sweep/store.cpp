@@ -57,7 +57,28 @@ CREATE TABLE fits (
 )sql",
 };
 
+// A file: URI for sqlite3_open_v2 (SQLITE_OPEN_URI): characters that end or escape a path are
+// percent-encoded.
+std::string file_uri(const std::string& path, const std::string& query) {
+  std::string u = "file:";
+  for (const unsigned char c : path) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) u += fmt::format("%{:02X}", unsigned(c));
+    else u += char(c);
+  }
+  return u + "?" + query;
+}
+
+std::string dir_of(const std::string& path) {
+  const auto d = std::filesystem::path(path).parent_path();
+  return d.empty() ? std::string(".") : d.string();
+}
+
 }  // namespace
+
+bool writable_store(const std::string& path) {
+  return ::access(dir_of(path).c_str(), W_OK) == 0 &&
+         (!std::filesystem::exists(path) || ::access(path.c_str(), W_OK) == 0);
+}
 
 std::string now_utc() {
   const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -134,10 +155,32 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
                      "delete it and run `hca sweep STUDY.toml` (it resumes from nothing), or give the right "
                      "store with --db PATH");
   }
-  const int flags = mode == Mode::write ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
-                                        : SQLITE_OPEN_READONLY;
-  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
-    sql_fail(db_, "open " + path);
+  if (mode == Mode::write) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                        nullptr) != SQLITE_OK)
+      sql_fail(db_, "open " + path);
+  } else {
+    // Readers never write: mode=ro. A WAL database's readers create and update PATH-wal and
+    // PATH-shm next to it; where that folder (or the file) is not writable no writer can be at
+    // work, and the store is opened immutable (no lock, no -shm). A leftover write-ahead log
+    // with changes not yet in the file would then be missed: refused, not read short.
+    std::string query = "mode=ro";
+    if (!writable_store(path)) {
+      std::error_code ec;
+      const auto wal = std::filesystem::file_size(path + "-wal", ec);
+      if (!ec && wal > 0)
+        throw InputError(SourceLoc{path, 0, 0}, "", "",
+                         fmt::format("the store is read-only here (its folder {} or the file is not writable) and "
+                                     "its write-ahead log {}-wal holds {} bytes of changes not yet in the file",
+                                     dir_of(path), path, wal),
+                         "open it once where it is writable (any `hca status` checkpoints it), or copy the "
+                         "store together with its -wal file to a writable folder");
+      query += "&immutable=1";
+    }
+    if (sqlite3_open_v2(file_uri(path, query).c_str(), &db_,
+                        SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
+      sql_fail(db_, "open " + path + " (read-only)");
+  }
   sqlite3_busy_timeout(db_, 30000);
   if (mode == Mode::write) {
     exec("PRAGMA journal_mode=WAL");
@@ -153,8 +196,10 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
       version = v.integer(0);
     } catch (const std::runtime_error&) {
       const std::string why = sqlite3_errmsg(db_);
+      const int code = sqlite3_errcode(db_) & 0xff;
       sqlite3_close(db_);
       db_ = nullptr;
+      if (code == SQLITE_CORRUPT) damaged(why);
       throw InputError(SourceLoc{path, 0, 0}, "", "", "not a results store: " + why,
                        "the study.sqlite that `hca sweep` writes (results/<study>/study.sqlite), or --db PATH");
     }
@@ -170,7 +215,29 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
       throw std::runtime_error(fmt::format("results store {}: schema version {} (this hca reads 1 to {}; "
                                            "open it once with `hca sweep` to migrate)",
                                            path, v.integer(0), kSchemaVersion));
+    // Overwritten or truncated pages would otherwise be read without a word (or as wrong numbers):
+    // every reader checks the file's structure first (cost: docs/sweep.md, "A damaged store").
+    std::string found;
+    try {
+      Stmt q(db_, "PRAGMA quick_check(20)");
+      while (q.step()) found += (found.empty() ? "" : "; ") + q.text(0);
+    } catch (const std::runtime_error&) {
+      found = sqlite3_errmsg(db_);
+    }
+    if (found != "ok") {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      damaged(found);
+    }
   }
+}
+
+void Store::damaged(const std::string& found) const {
+  throw InputError(SourceLoc{path_, 0, 0}, "", "",
+                   "the results store is damaged (its pages were overwritten or cut short); SQLite's quick_check "
+                   "found: " + found,
+                   "restore the file from a copy; or keep what is readable with `sqlite3 " + path_ +
+                       " .recover` into a new file; or run the sweep again into a new --db");
 }
 
 Store::~Store() {

@@ -53,6 +53,8 @@ class Store {
  public:
   enum class Mode { read, write };
   // write: creates the file and its folder, takes the writer lock, migrates the schema.
+  // read: read-only (immutable where the folder is not writable); checks the file (quick_check)
+  // and refuses a damaged one (InputError naming the file and what was found).
   Store(const std::string& path, Mode mode);
   ~Store();
   Store(const Store&) = delete;
@@ -89,6 +91,7 @@ class Store {
 
  private:
   void migrate();
+  [[noreturn]] void damaged(const std::string& found) const;
   std::string path_;
   sqlite3* db_ = nullptr;
   int lock_fd_ = -1;
@@ -100,5 +103,7 @@ void export_csv(Store& store, std::ostream& out);
 void merge_stores(const std::string& out, const std::vector<std::string>& inputs);
 
 std::string now_utc();
+// Whether a store could be written here: its folder is writable, and the file (if it exists).
+bool writable_store(const std::string& path);
 
 }  // namespace hca::sweep
