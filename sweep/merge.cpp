@@ -1,6 +1,9 @@
 // `hca merge`: union of shard databases of one study. Per run the best record wins
 // (finished > failed > running > pending); equal ranks keep what `out` already has.
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -11,19 +14,102 @@
 
 namespace hca::sweep {
 
+namespace {
+
+void remove_store_files(const std::string& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal", ".lock"}) std::filesystem::remove(path + suffix, ec);
+}
+
+// Folds a leftover write-ahead log into OUT (a writer that was killed leaves one): the file that
+// replaces OUT must not meet a log of the old one.
+void checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::file_size(path + "-wal", ec) == 0 || ec) return;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK ||
+      sqlite3_exec(db, "PRAGMA wal_checkpoint(TRUNCATE)", nullptr, nullptr, nullptr) != SQLITE_OK) {
+    const std::string why = db ? sqlite3_errmsg(db) : "?";
+    sqlite3_close(db);
+    throw std::runtime_error("merge: cannot checkpoint " + path + ": " + why);
+  }
+  sqlite3_close(db);
+}
+
+// A page-by-page copy of a store (sqlite3_backup): what OUT holds before the merge.
+void copy_store(const std::string& from, const std::string& to) {
+  sqlite3 *src = nullptr, *dst = nullptr;
+  auto fail = [&](sqlite3* db, const std::string& what) {
+    const std::string why = db ? sqlite3_errmsg(db) : "?";
+    sqlite3_close(src);
+    sqlite3_close(dst);
+    throw std::runtime_error("merge: " + what + ": " + why);
+  };
+  if (sqlite3_open_v2(from.c_str(), &src, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) fail(src, "open " + from);
+  if (sqlite3_open_v2(to.c_str(), &dst, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+    fail(dst, "create " + to);
+  sqlite3_backup* b = sqlite3_backup_init(dst, "main", src, "main");
+  if (!b) fail(dst, "copy " + from);
+  const int rc = sqlite3_backup_step(b, -1);
+  sqlite3_backup_finish(b);
+  if (rc != SQLITE_DONE) fail(dst, "copy " + from + " to " + to);
+  sqlite3_close(src);
+  sqlite3_close(dst);
+}
+
+void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs);
+
+}  // namespace
+
+// A merge writes a copy of OUT (OUT.merging, next to it) and renames it over OUT only when every
+// input merged: a merge that fails, or is killed, leaves OUT as it was.
 void merge_stores(const std::string& out, const std::vector<std::string>& inputs) {
   for (const auto& in : inputs) {
     if (!std::filesystem::exists(in)) throw std::runtime_error("merge: " + in + " does not exist");
     if (std::filesystem::exists(out) && std::filesystem::equivalent(in, out))
       throw std::runtime_error("merge: input " + in + " is the output");
   }
-  { Store check_inputs_readable(inputs.front(), Store::Mode::read); }
-  Store dst(out, Store::Mode::write);
+  // Every input is checked (schema version, quick_check) before anything is written.
+  for (const auto& in : inputs) Store check(in, Store::Mode::read);
+  const auto dir = std::filesystem::path(out).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  // OUT's writer lock, held to the rename: no sweep or merge writes OUT meanwhile.
+  const std::string lock = out + ".lock";
+  const int lock_fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd < 0) throw std::runtime_error("merge: cannot create " + lock);
+  struct Unlock {
+    int fd;
+    ~Unlock() { ::close(fd); }
+  } unlock{lock_fd};
+  if (flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
+    throw std::runtime_error("merge: " + out + ": another hca process is writing it (lock " + lock + " is held)");
+  const std::string tmp = out + ".merging";
+  remove_store_files(tmp);  // left by a merge that was killed
+  try {
+    if (std::filesystem::exists(out)) {
+      { Store check(out, Store::Mode::read); }
+      checkpoint(out);
+      copy_store(out, tmp);
+    }
+    {
+      Store dst(tmp, Store::Mode::write);
+      merge_into(dst, out, inputs);
+    }  // closed: its log is folded in and removed
+    std::filesystem::rename(tmp, out);
+  } catch (...) {
+    remove_store_files(tmp);
+    throw;
+  }
+  remove_store_files(tmp);  // OUT.merging.lock
+}
+
+namespace {
+
+void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs) {
   const std::string rank =
       "CASE {0}.status WHEN 'ok' THEN 3 WHEN 'max_strain' THEN 3 WHEN 'max_steps' THEN 3 "
       "WHEN 'timeout' THEN 2 WHEN 'unstable' THEN 2 WHEN 'error' THEN 2 WHEN 'running' THEN 1 ELSE 0 END";
   for (const auto& in : inputs) {
-    { Store src_check(in, Store::Mode::read); }  // schema version check
     Stmt att(dst.db(), "ATTACH DATABASE ?1 AS src");
     att.bind(1, in);
     att.run();
@@ -84,5 +170,7 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
   dst.end_session(session);
   dst.rebuild_view();
 }
+
+}  // namespace
 
 }  // namespace hca::sweep
