@@ -4,7 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <cctype>
+#include <csignal>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
@@ -136,6 +139,50 @@ void check_design(const std::string& db, const Study& st, const Design& d, bool 
     log->note("hca sweep: the study file's text changed but its design did not; continuing");
 }
 
+// SIGINT / SIGTERM during a sweep: the finished runs are in the store already (each is committed
+// as it ends) and runs in flight are redone by the next sweep, exactly as after a SIGKILL; the
+// handler says so and how to resume, then exits 130 / 143. The messages are made before the
+// handler is installed (a handler may only write(2) and _exit(2)).
+std::string g_interrupt_msg[2];
+
+extern "C" void on_interrupt(int sig) {
+  const std::string& m = g_interrupt_msg[sig == SIGINT ? 0 : 1];
+  [[maybe_unused]] const auto n = ::write(2, m.data(), m.size());
+  ::_exit(128 + sig);
+}
+
+std::string shell_word(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@") ==
+                        std::string::npos)
+    return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct InterruptMessage {
+  InterruptMessage(const SweepOptions& o, const std::string& db, const std::optional<Shard>& shard) {
+    std::string cmd = "hca sweep " + shell_word(o.study_file) + " --db " + shell_word(db);
+    if (o.shard) cmd += fmt::format(" --shard {}/{}", shard->index, shard->count);
+    if (o.rerun_failed) cmd += " --rerun-failed";
+    for (int k = 0; k < 2; ++k)
+      g_interrupt_msg[k] = fmt::format(
+          "\nhca sweep: interrupted ({}): the finished runs are stored in {}; runs in flight are redone on "
+          "resume. Resume with:\n  {}\n",
+          k == 0 ? "SIGINT" : "SIGTERM", db, cmd);
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~InterruptMessage() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+  struct sigaction old_int {}, old_term {};
+};
+
 }  // namespace
 
 int run_sweep(const SweepOptions& o) {
@@ -222,6 +269,8 @@ int run_sweep(const SweepOptions& o) {
   Progress progress(0, o.quiet);
   check_design(db, st, d, o.force, &progress);
   Store store(db, Store::Mode::write);
+  std::optional<InterruptMessage> interrupt;
+  if (!mpi.active) interrupt.emplace(o, db, shard);
   store.write_design(st, d);
   auto statuses = store.run_statuses();
   std::deque<Task> todo;

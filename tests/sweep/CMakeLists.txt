@@ -16,6 +16,15 @@ if(HCA_SYSTEM_PYTHON)
   endforeach()
 endif()
 if(HCA_SYSTEM_PYTHON)
+  # Crash safety (docs/reliability.md): the short variant; the measured figures come from the
+  # default --kills 20 run by hand.
+  add_test(NAME sweep_crash_safety
+           COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crash_safety.py --kills 5 --reps 10)
+  set_tests_properties(sweep_crash_safety PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300 LABELS sweep)
+endif()
+if(HCA_SYSTEM_PYTHON)
   # The newcomer's session of README.md, extracted from the README and run as written.
   add_test(NAME readme_session COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_readme_session.py)
   set_tests_properties(readme_session PROPERTIES
