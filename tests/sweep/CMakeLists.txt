@@ -7,13 +7,23 @@ gtest_discover_tests(sweep_tests)
 
 find_program(HCA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(HCA_SYSTEM_PYTHON)
-  foreach(t malformed failures resume jobs fields mpi_shards cli inspect grow derive run_fields)
+  foreach(t malformed failures resume jobs fields mpi_shards cli inspect grow derive run_fields
+            design_limits store_open merge_atomic)
     add_test(NAME sweep_${t}
              COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
     set_tests_properties(sweep_${t} PROPERTIES
       ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
       SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS sweep)
   endforeach()
+endif()
+if(HCA_SYSTEM_PYTHON)
+  # Crash safety (docs/reliability.md): the short variant; the measured figures come from the
+  # default --kills 20 run by hand.
+  add_test(NAME sweep_crash_safety
+           COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crash_safety.py --kills 5 --reps 10)
+  set_tests_properties(sweep_crash_safety PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300 LABELS sweep)
 endif()
 if(HCA_SYSTEM_PYTHON)
   # The newcomer's session of README.md, extracted from the README and run as written.
