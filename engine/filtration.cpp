@@ -91,8 +91,10 @@ void Simulation::setup_fluid() {
   }
   const int top = lattice_.rows - 1;
   auto impermeable_row = [&](int r) {
-    return (r == 0 && f.bottom == FluidFace::impermeable) ||
-           (r == top && f.top == FluidFace::impermeable);
+    auto closed = [](FluidFace face) {
+      return face == FluidFace::impermeable || face == FluidFace::held;
+    };
+    return (r == 0 && closed(f.bottom)) || (r == top && closed(f.top));
   };
   const double row_fix = 1.25;
   if (stages_.filtration)

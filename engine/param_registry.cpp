@@ -89,16 +89,24 @@ void add_material(std::vector<ParamSpec>& v, const std::string& t) {
 
 std::vector<ParamSpec> build() {
   std::vector<ParamSpec> v;
-  v.push_back(text("scene.kind", {"uniaxial"}, "benchmark problem (shear: not available yet)"));
-  v.push_back(text("scene.plane", {"stress", "strain"}, "2D closure (uniaxial default: stress)"));
+  v.push_back(text("scene.kind", {"uniaxial", "shear"},
+                   "benchmark problem: uniaxial compression (paper sec. 3) or constrained shear of "
+                   "an interface layer (paper sec. 4)"));
+  v.push_back(text("scene.plane", {"stress", "strain"},
+                   "2D closure (uniaxial default: stress; shear default: strain)"));
   v.push_back(integer("scene.seed", 0, 9.0e15, "seed of every random choice in the scene"));
 
   v.push_back(positive("sample.width", "m", "W, across the load"));
   v.push_back(positive("sample.height", "m", "H, along the load (default 2 W)"));
   v.push_back(positive("sample.element_size", "m", "d, centre distance of neighbours (default W/40)"));
-  v.push_back(boolean("sample.periodic_x", "periodic in x (default false: free lateral faces)"));
+  v.push_back(boolean("sample.periodic_x",
+                      "periodic in x (uniaxial default false: free lateral faces; shear: always)"));
+  v.push_back(positive("sample.interface_width", "m",
+                       "shear: L0, the interface layer's width (default 0.052 L; rounded to whole "
+                       "rows)"));
 
   add_material(v, "solid");
+  add_material(v, "interface");  // shear: the layer; every key defaults to the solid's
 
   v.push_back(positive("fluid.viscosity", "Pa s", "eta"));
   v.push_back(positive("fluid.bulk_modulus", "Pa", "K_fl"));
@@ -106,9 +114,13 @@ std::vector<ParamSpec> build() {
   v.push_back(nonneg("fluid.initial_pressure", "Pa", "P0"));
   v.push_back(text("fluid.pore_volume_rule", {"stress", "biot"}, "pore-volume update rule"));
   v.push_back(nonneg("fluid.boundary_pressure", "Pa", "reservoir pressure of drained faces (default P0)"));
-  for (const char* face : {"left", "right", "bottom", "top"})
+  for (const char* face : {"left", "right"})
     v.push_back(text(std::string("fluid.boundary_") + face, {"drained", "impermeable"},
                      "fluid boundary of the face (uniaxial: lateral drained, platens impermeable)"));
+  for (const char* face : {"bottom", "top"})
+    v.push_back(text(std::string("fluid.boundary_") + face, {"drained", "impermeable", "held"},
+                     "fluid boundary of the face (uniaxial: platens impermeable; shear: "
+                     "impermeable, or held at the pressure it has when shear starts)"));
   v.push_back(text("fluid.filtration", {"auto", "explicit", "implicit"},
                    "filtration time stepping: explicit sub-steps, backward Euler, or the cheaper"));
   v.push_back(real("fluid.substep_safety", "-", 0.0, 1.0, true,
@@ -121,7 +133,10 @@ std::vector<ParamSpec> build() {
                    "servo-controlled force (stress and force: ramp, then hold)"));
   v.push_back(positive("loading.target_stress", "Pa",
                        "stress and force modes: the stress to reach and hold"));
-  v.push_back(positive("loading.strain_rate", "1/s", "epsilon_dot = V/H"));
+  v.push_back(positive("loading.strain_rate", "1/s",
+                       "epsilon_dot: uniaxial V/H; shear V_x/L (the surfaces' relative velocity)"));
+  v.push_back(nonneg("loading.normal_stress", "Pa",
+                     "shear: sigma_N pressed on the surfaces in stage 1 and held (default 41.7e6)"));
   v.push_back(text("loading.direction", {"compression", "tension"}, "sense of the platen motion"));
   v.push_back(text("loading.platen", {"frictionless", "bonded"},
                    "platen rows free in x (frictionless) or held in x (bonded)"));

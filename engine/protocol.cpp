@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "engine/protocols/shear.hpp"
 #include "engine/protocols/uniaxial.hpp"
 #include "engine/simulation.hpp"
 
@@ -10,7 +11,10 @@ namespace hca {
 
 const std::vector<ProtocolSpec>& protocol_table() {
   static const std::vector<ProtocolSpec> table = {
-      {"uniaxial", &UniaxialProtocol::resolve, &UniaxialProtocol::make},
+      {"uniaxial", &UniaxialProtocol::resolve_sample, &UniaxialProtocol::solid_defaults, "stress",
+       &UniaxialProtocol::resolve, &UniaxialProtocol::make},
+      {"shear", &ShearProtocol::resolve_sample, &ShearProtocol::solid_defaults, "biot",
+       &ShearProtocol::resolve, &ShearProtocol::make},
   };
   return table;
 }

@@ -85,7 +85,12 @@ class Protocol {
 
 struct ProtocolSpec {
   const char* kind;
-  // Reads the protocol's own keys (loading.*, its sample keys) into the scene; throws InputError.
+  // Reads sample.width, height, element_size and periodic_x with the kind's defaults.
+  void (*resolve_sample)(SceneReader& reader, Scene& scene);
+  // The defaults of the solid.* keys for this kind.
+  Material (*solid_defaults)();
+  const char* default_pore_volume_rule;
+  // Reads the protocol's own keys (loading.*, its materials) into the scene; throws InputError.
   void (*resolve)(SceneReader& reader, Scene& scene);
   std::unique_ptr<Protocol> (*make)(const Scene& scene);
 };

@@ -12,27 +12,28 @@
 namespace hca {
 namespace {
 
-Material read_material(SceneReader& g, const std::string& t) {
-  Material m;
-  m.young_modulus_Pa = g.real(t + ".young_modulus", 15e9);
-  m.bulk_modulus_Pa = g.real(t + ".bulk_modulus", 12.5e9);
-  m.grain_bulk_modulus_Pa = g.real(t + ".grain_bulk_modulus", 35.7e9);
-  m.density_kg_m3 = g.real(t + ".density", 2400);
-  m.compressive_strength_Pa = g.real(t + ".compressive_strength", 70e6);
-  m.strength_ratio = g.real(t + ".strength_ratio", 3);
-  m.porosity = g.real(t + ".porosity", 0.1);
-  m.permeability_m2 = g.real(t + ".permeability", 1e-15);
-  m.pore_pressure_factor = g.real(t + ".pore_pressure_factor", 0.1);
-  m.internal_friction = g.real(t + ".internal_friction", 0.57);
-  m.dilatancy = g.real(t + ".dilatancy", 0.36);
-  m.yield_stress_Pa = g.real(t + ".yield_stress", 21.7e6);
-  m.hardening_modulus_Pa = g.real(t + ".hardening_modulus", 0);
-  m.contact_friction = g.real(t + ".contact_friction", 0.5);
-  const std::string pf = g.text(t + ".post_failure", "effective");
+Material read_material(SceneReader& g, const std::string& t, const Material& d) {
+  Material m = d;
+  m.young_modulus_Pa = g.real(t + ".young_modulus", d.young_modulus_Pa);
+  m.bulk_modulus_Pa = g.real(t + ".bulk_modulus", d.bulk_modulus_Pa);
+  m.grain_bulk_modulus_Pa = g.real(t + ".grain_bulk_modulus", d.grain_bulk_modulus_Pa);
+  m.density_kg_m3 = g.real(t + ".density", d.density_kg_m3);
+  m.compressive_strength_Pa = g.real(t + ".compressive_strength", d.compressive_strength_Pa);
+  m.strength_ratio = g.real(t + ".strength_ratio", d.strength_ratio);
+  m.porosity = g.real(t + ".porosity", d.porosity);
+  m.permeability_m2 = g.real(t + ".permeability", d.permeability_m2);
+  m.pore_pressure_factor = g.real(t + ".pore_pressure_factor", d.pore_pressure_factor);
+  m.internal_friction = g.real(t + ".internal_friction", d.internal_friction);
+  m.dilatancy = g.real(t + ".dilatancy", d.dilatancy);
+  m.yield_stress_Pa = g.real(t + ".yield_stress", d.yield_stress_Pa);
+  m.hardening_modulus_Pa = g.real(t + ".hardening_modulus", d.hardening_modulus_Pa);
+  m.contact_friction = g.real(t + ".contact_friction", d.contact_friction);
+  static const char* kRules[] = {"effective", "total", "none"};
+  const std::string pf = g.text(t + ".post_failure", kRules[d.post_failure]);
   m.post_failure = pf == "total" ? 1 : pf == "none" ? 2 : 0;  // law::PostFailure
-  m.plasticity = g.boolean(t + ".plasticity", false);
-  m.fracture = g.boolean(t + ".fracture", true);
-  m.strength_scatter = g.real(t + ".strength_scatter", 0);
+  m.plasticity = g.boolean(t + ".plasticity", d.plasticity);
+  m.fracture = g.boolean(t + ".fracture", d.fracture);
+  m.strength_scatter = g.real(t + ".strength_scatter", d.strength_scatter);
   m.derive();
   const double nu = m.poisson_ratio;
   if (!(nu > -1 && nu < 0.5) || !(9 * m.bulk_modulus_Pa > m.young_modulus_Pa)) {
@@ -51,6 +52,10 @@ Material read_material(SceneReader& g, const std::string& t) {
 }
 
 }  // namespace
+
+Material read_material_table(SceneReader& g, const std::string& table, const Material& defaults) {
+  return read_material(g, table, defaults);
+}
 
 double stable_dt_safety(double zeta) {
   return 0.4 * (std::sqrt(1 + 9 * zeta * zeta) - 3 * zeta);
@@ -72,10 +77,8 @@ Scene resolve_scene(const ParamSet& given) {
                 ? Plane::stress
                 : Plane::strain;
   s.seed = std::uint64_t(g.integer("scene.seed", 1));
-  s.width_m = g.real("sample.width", 0.01);
-  s.height_m = g.real("sample.height", 2 * s.width_m);
-  s.element_size_m = g.real("sample.element_size", s.width_m / 40);
-  s.periodic_x = g.boolean("sample.periodic_x", false);
+  const ProtocolSpec& spec = protocol_spec(s.kind);
+  spec.resolve_sample(g, s);  // W, H, d, periodic with the kind's defaults
   const double w_over_d = s.width_m / s.element_size_m;
   if (w_over_d < 4 - 1e-9) {
     throw InputError(g.where("sample.element_size"), "sample.element_size",
@@ -94,7 +97,7 @@ Scene resolve_scene(const ParamSet& given) {
                      fmt::format("gives about {:.3g} elements", w_over_d * rows),
                      "at most 5e7 elements");
   }
-  s.solid = read_material(g, "solid");
+  s.solid = read_material(g, "solid", spec.solid_defaults());
 
   if (given.has_table("fluid")) {
     FluidParams f;
@@ -103,11 +106,17 @@ Scene resolve_scene(const ParamSet& given) {
     f.density_kg_m3 = g.real("fluid.density", 1000);
     f.initial_pressure_Pa = g.real("fluid.initial_pressure", 0.1e6);
     f.boundary_pressure_Pa = g.real("fluid.boundary_pressure", f.initial_pressure_Pa);
-    f.biot_rule = g.text("fluid.pore_volume_rule", "stress") == "biot";
+    f.biot_rule = g.text("fluid.pore_volume_rule", spec.default_pore_volume_rule) == "biot";
     f.rigid_skeleton = g.text("fluid.skeleton", "deformable") == "rigid";
     auto face = [&](const std::string& key, const std::string& fallback) {
       const std::string v = g.text(key, fallback);
-      return v == "drained" ? FluidFace::drained : FluidFace::impermeable;
+      if (v == "held" && s.kind != "shear")
+        throw InputError(g.where(key), key, "\"held\"",
+                         "a held surface pressure belongs to the shear scene's surfaces",
+                         "\"drained\" or \"impermeable\"");
+      return v == "drained" ? FluidFace::drained
+             : v == "held"  ? FluidFace::held
+                            : FluidFace::impermeable;
     };
     if (s.periodic_x) {
       for (const char* k : {"fluid.boundary_left", "fluid.boundary_right"})
@@ -147,7 +156,7 @@ Scene resolve_scene(const ParamSet& given) {
     s.fluid = f;
   }
 
-  protocol_spec(s.kind).resolve(g, s);  // the protocol's own keys (loading.*, ...)
+  spec.resolve(g, s);  // the protocol's own keys (loading.*, its materials, ...)
 
   s.numerics.dt_safety = g.real("numerics.dt_safety", 0.15);
   const std::string damping = g.text("numerics.damping", "pair_viscous");

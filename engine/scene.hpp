@@ -21,7 +21,9 @@ inline constexpr const char* kModelVersion = "hca-model-1";
 enum class Plane { stress, strain };
 enum class Damping { pair_viscous, local, none };
 
-enum class FluidFace { drained, impermeable, periodic };
+// held: impermeable until the protocol holds the face's pore pressure (the shear scene's permeable
+// variant: at the value it has when shear starts)
+enum class FluidFace { drained, impermeable, periodic, held };
 enum class Filtration { explicit_substeps, implicit };
 
 struct FluidParams {
@@ -50,6 +52,7 @@ struct Loading {
   int sign = -1;              // -1 compression (top platen moves down), +1 tension
   bool bonded_platens = false;
   double ramp_time_s = 0;     // resolved (default 5 H / c_P)
+  double normal_stress_Pa = 0;  // shear: sigma_N on the surfaces (compression positive)
 };
 
 struct Numerics {
@@ -76,6 +79,8 @@ struct Scene {
   double width_m = 0.01, height_m = 0.02, element_size_m = 0.01 / 40;
   bool periodic_x = false;
   Material solid;
+  std::optional<Material> interface;  // shear: the layer's material (interface.* over solid.*)
+  double interface_width_m = 0;       // shear: L0 as given (the layer is a whole number of rows)
   std::optional<FluidParams> fluid;  // absent: a dry scene, no fluid state exists
   Loading loading;
   Numerics numerics;

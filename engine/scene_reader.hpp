@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/material.hpp"
 #include "engine/params.hpp"
 
 namespace hca {
@@ -44,5 +45,9 @@ struct SceneReader {
     return v;
   }
 };
+
+// The material keys under `table.` ("solid", "interface"), with the given defaults for the keys not
+// set; checks E, K (nu) and Ks.
+Material read_material_table(SceneReader& g, const std::string& table, const Material& defaults);
 
 }  // namespace hca

@@ -13,7 +13,19 @@
 
 namespace hca {
 
+void UniaxialProtocol::resolve_sample(SceneReader& g, Scene& s) {
+  s.width_m = g.real("sample.width", 0.01);
+  s.height_m = g.real("sample.height", 2 * s.width_m);
+  s.element_size_m = g.real("sample.element_size", s.width_m / 40);
+  s.periodic_x = g.boolean("sample.periodic_x", false);
+}
+
 void UniaxialProtocol::resolve(SceneReader& g, Scene& s) {
+  for (const auto& [key, p] : g.set.values())
+    if (key.rfind("interface.", 0) == 0 || key == "loading.normal_stress" ||
+        key == "sample.interface_width")
+      throw InputError(p.where, key, to_string(p.value), "belongs to the shear scene",
+                       "scene.kind = \"shear\", or remove the key");
   const std::string mode = g.text("loading.mode", "velocity");
   s.loading.mode = mode == "stress"  ? LoadingMode::stress
                    : mode == "force" ? LoadingMode::force

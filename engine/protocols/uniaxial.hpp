@@ -26,6 +26,8 @@ struct SceneReader;
 class UniaxialProtocol : public Protocol {
  public:
   explicit UniaxialProtocol(const Scene& scene) : scene_(scene) {}
+  static void resolve_sample(SceneReader& reader, Scene& scene);
+  static Material solid_defaults() { return Material{}; }
   static void resolve(SceneReader& reader, Scene& scene);
   static std::unique_ptr<Protocol> make(const Scene& scene);
 

@@ -1,0 +1,355 @@
+// The shear protocol: its keys, layout, two stages, readings, stop rule, series and outcomes.
+#include "engine/protocols/shear.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/scene_reader.hpp"
+#include "engine/simulation.hpp"
+
+namespace hca {
+
+namespace {
+constexpr double kSettleMinTransits = 5, kSettleMaxTransits = 400;
+constexpr double kSettleKinetic = 1e-6;   // kinetic / stored energy
+constexpr double kSettleNormal = 1e-3;    // |sigma_N measured / target - 1|
+constexpr double kBandBroken = 0.9;       // broken fraction of a row gap's pairs: fracture
+constexpr double kInterfaceHardening = 2e9;  // h of the layer (docs/model.md: its uniaxial diagram)
+
+int odd_rows(double H, double d) {  // as make_hex_lattice: the odd count nearest H / (sqrt3/2 d)
+  const double spacing = std::sqrt(3.0) / 2 * d;
+  int r = int(std::lround(H / spacing));
+  if (r % 2 == 0) r += (H / spacing > r) ? 1 : -1;
+  return std::max(r, 3);
+}
+}  // namespace
+
+void ShearProtocol::resolve_sample(SceneReader& g, Scene& s) {
+  s.height_m = g.real("sample.height", 0.01);
+  // model.md 10.11: L = 96 row spacings, L0 = 5 rows
+  s.element_size_m = g.real("sample.element_size", s.height_m / (96 * std::sqrt(3.0) / 2));
+  s.width_m = g.real("sample.width", 0.5 * s.height_m);
+  s.periodic_x = g.boolean("sample.periodic_x", true);
+  if (!s.periodic_x)
+    throw InputError(g.where("sample.periodic_x"), "sample.periodic_x", "false",
+                     "the shear scene is periodic in x (an infinite layer)",
+                     "true, or leave the key out");
+  if (s.width_m < 0.5 * s.height_m * (1 - 1e-9))
+    throw InputError(g.where("sample.width"), "sample.width", fmt::format("{}", s.width_m),
+                     "the period is shorter than half the height",
+                     fmt::format("a period of at least L/2 = {} m", 0.5 * s.height_m));
+}
+
+Material ShearProtocol::solid_defaults() {
+  Material m;  // the blocks: elastic and unbreakable; b = 1 (model.md 10.7)
+  m.fracture = false;
+  m.plasticity = false;
+  m.pore_pressure_factor = 1.0;
+  return m;
+}
+
+std::pair<int, int> ShearProtocol::layer_rows(int rows, double row_spacing, double L0) {
+  const int n = std::max(1, int(std::lround(L0 / row_spacing)));
+  return {(rows - n) / 2, n};
+}
+
+void ShearProtocol::resolve(SceneReader& g, Scene& s) {
+  for (const char* key : {"loading.mode", "loading.target_stress", "loading.direction", "loading.platen"})
+    if (g.given(key))
+      throw InputError(g.where(key), key, "", "belongs to the uniaxial scene",
+                       "the shear scene's loading.normal_stress, loading.strain_rate, "
+                       "loading.ramp_time");
+  s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
+  s.loading.normal_stress_Pa = g.real("loading.normal_stress", 41.7e6);
+  s.loading.sign = +1;
+  s.loading.bonded_platens = true;
+  const double cp = p_wave_speed(s.solid, s.plane);
+  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
+
+  const double spacing = std::sqrt(3.0) / 2 * s.element_size_m;
+  const int rows = odd_rows(s.height_m, s.element_size_m);
+  s.interface_width_m = g.real("sample.interface_width", 0.052 * s.height_m);
+  const double n_exact = s.interface_width_m / spacing;
+  if (std::lround(n_exact) < 1)
+    throw InputError(g.where("sample.interface_width"), "sample.interface_width",
+                     fmt::format("{}", s.interface_width_m),
+                     fmt::format("is under one row ({:.3g} row spacings of {:.4g} m)", n_exact, spacing),
+                     fmt::format("at least {:.4g} m (half a row spacing rounds up to one row)",
+                                 0.5 * spacing));
+  if (std::lround(n_exact) > rows - 6)
+    throw InputError(g.where("sample.interface_width"), "sample.interface_width",
+                     fmt::format("{}", s.interface_width_m),
+                     fmt::format("leaves fewer than 3 rows per block ({} rows in all)", rows),
+                     fmt::format("at most {:.4g} m", (rows - 6) * spacing));
+
+  Material layer = s.solid;  // every interface.* key defaults to the solid's ...
+  layer.plasticity = true;   // ... except what makes it the interface (model.md 7.2, 10.6-10.8)
+  layer.fracture = true;
+  layer.pore_pressure_factor = 1.0;
+  layer.hardening_modulus_Pa = kInterfaceHardening;
+  s.interface = read_material_table(g, "interface", layer);
+}
+
+std::unique_ptr<Protocol> ShearProtocol::make(const Scene& scene) {
+  return std::make_unique<ShearProtocol>(scene);
+}
+
+std::uint16_t ShearProtocol::material_of(const Lattice& L, std::size_t i) const {
+  const auto [first, n] = layer_rows(L.rows, L.row_spacing(), scene_.interface_width_m);
+  return (L.row[i] >= first && L.row[i] < first + n) ? 1 : 0;
+}
+
+void ShearProtocol::setup(Simulation& sim) {
+  const Lattice& L = sim.lattice();
+  std::tie(first_layer_row_, layer_row_count_) =
+      layer_rows(L.rows, L.row_spacing(), scene_.interface_width_m);
+  L_ = L.platen_distance();
+  period_ = L.period_x;
+  transit_s_ = L_ / sim.p_wave_speed();
+  BoundaryGroup top, bottom;
+  top.name = "top";
+  bottom.name = "bottom";
+  const int mid = first_layer_row_ + layer_row_count_ / 2;
+  double best = 1e300;
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    if (L.row[i] == 0) bottom.elements.push_back(std::uint32_t(i));
+    if (L.row[i] == L.rows - 1) top.elements.push_back(std::uint32_t(i));
+    if (L.row[i] == mid && std::abs(L.x[i] - 0.5 * period_) < best) {
+      best = std::abs(L.x[i] - 0.5 * period_);
+      centre_ = std::uint32_t(i);
+    }
+  }
+  top.load_width_m = bottom.load_width_m = period_;
+  top.love_arm_m = std::sqrt(3.0) / 4 * L.d;
+  bottom.love_arm_m = -top.love_arm_m;
+  const double ramp = scene_.loading.ramp_time_s, sn = scene_.loading.normal_stress_Pa;
+  auto smooth = [ramp](double t) {
+    if (t >= ramp || ramp <= 0) return 1.0;
+    return 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
+  };
+  // stage 1: servo surfaces pressing with sigma_N (force per width on the group, +y), held in x
+  top.y = AxisDrive::servo([sn, smooth](double t) { return -sn * smooth(t); });
+  bottom.y = AxisDrive::servo([sn, smooth](double t) { return sn * smooth(t); });
+  top.x = bottom.x = AxisDrive::velocity([](double) { return 0.0; });
+  top.servo_gain_m_s_N = bottom.servo_gain_m_s_N =
+      1 / (scene_.solid.density_kg_m3 * sim.p_wave_speed() * period_);
+  top_ = sim.add_group(std::move(top));
+  bottom_ = sim.add_group(std::move(bottom));
+  next_check_s_ = ramp + transit_s_;
+}
+
+double ShearProtocol::shear_stress(const Simulation& sim) const {
+  const auto& g = sim.groups();
+  return (g[top_].reaction_x_N - g[bottom_].reaction_x_N) / (2 * period_);
+}
+
+double ShearProtocol::normal_stress(const Simulation& sim) const {
+  const auto& g = sim.groups();
+  return (g[bottom_].reaction_y_N - g[top_].reaction_y_N) / (2 * period_);
+}
+
+double ShearProtocol::shear_strain(const Simulation& sim) const {
+  if (stage_ < 2) return 0;
+  const auto& g = sim.groups();
+  return (g[top_].displacement_x_m - g[bottom_].displacement_x_m - offset_x_) / L_;
+}
+
+// Pore pressure and effective mean stress (sigma_mean + (P - P0)), averaged over the layer and
+// over the blocks.
+static nlohmann::json region_state(const Simulation& sim, int first, int n) {
+  const auto& e = sim.elements();
+  const auto& L = sim.lattice();
+  const bool wet = !e.pore_pressure.empty(), strain = !e.szz.empty();
+  const double P0 = sim.scene().fluid ? sim.scene().fluid->initial_pressure_Pa : 0.0;
+  double s[2] = {0, 0}, p[2] = {0, 0}, c[2] = {0, 0};
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const int k = (L.row[i] >= first && L.row[i] < first + n) ? 0 : 1;
+    const double P = wet ? e.pore_pressure[i] : P0;
+    s[k] += (e.sxx[i] + e.syy[i] + (strain ? e.szz[i] : 0.0)) / 3 + (P - P0);
+    p[k] += P;
+    c[k] += 1;
+  }
+  nlohmann::json j = {{"layer_effective_mean_stress_Pa", s[0] / c[0]},
+                      {"blocks_effective_mean_stress_Pa", s[1] / c[1]}};
+  if (wet) {
+    j["layer_pore_pressure_Pa"] = p[0] / c[0];
+    j["blocks_pore_pressure_Pa"] = p[1] / c[1];
+  }
+  return j;
+}
+
+void ShearProtocol::start_shear(Simulation& sim) {
+  const double t = sim.time(), ramp = scene_.loading.ramp_time_s;
+  stage1_ = region_state(sim, first_layer_row_, layer_row_count_);
+  stage1_["stage1_duration_s"] = t;
+  stage1_["stage1_relaxation_transits"] = (t - ramp) / transit_s_;
+  stage1_["stage1_settled"] = (t - ramp) / transit_s_ < kSettleMaxTransits;
+  stage1_["normal_stress_start_shear_Pa"] = normal_stress(sim);
+  stage1_["stage1_kinetic_energy_J"] = sim.kinetic_energy();
+  auto& g = sim.groups();
+  const double V = scene_.loading.strain_rate_1_s * L_, t2 = t;
+  auto smooth = [ramp, t2](double tt) {
+    const double s = tt - t2;
+    if (s >= ramp || ramp <= 0) return 1.0;
+    return s <= 0 ? 0.0 : 0.5 * (1 - std::cos(std::numbers::pi * s / ramp));
+  };
+  g[top_].y = g[bottom_].y = AxisDrive::velocity([](double) { return 0.0; });
+  g[top_].x = AxisDrive::velocity([V, smooth](double tt) { return 0.5 * V * smooth(tt); });
+  g[bottom_].x = AxisDrive::velocity([V, smooth](double tt) { return -0.5 * V * smooth(tt); });
+  offset_x_ = g[top_].displacement_x_m - g[bottom_].displacement_x_m;
+  if (const auto& f = scene_.fluid) {
+    const auto& e = sim.elements();
+    for (const auto& [face, group] : {std::pair{f->top, top_}, std::pair{f->bottom, bottom_}})
+      if (face == FluidFace::held)
+        for (const auto i : g[group].elements) sim.hold_pressure({i}, e.pore_pressure[i]);
+  }
+  stage2_start_s_ = t;
+  stage_ = 2;
+}
+
+bool ShearProtocol::layer_fractured(const Simulation& sim) const {
+  const auto& p = sim.pairs();
+  const auto& L = sim.lattice();
+  for (int r = first_layer_row_; r < first_layer_row_ + layer_row_count_ - 1; ++r) {
+    std::size_t all = 0, broken = 0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const int ri = L.row[p.i[k]], rj = L.row[p.j[k]];
+      if (std::min(ri, rj) != r || std::max(ri, rj) != r + 1) continue;
+      ++all;
+      broken += p.linked[k] ? 0 : 1;
+    }
+    if (all > 0 && double(broken) >= kBandBroken * double(all)) return true;
+  }
+  return false;
+}
+
+void ShearProtocol::after_step(Simulation& sim) {
+  if (stage_ == 1) {
+    if (sim.time() < next_check_s_) return;
+    next_check_s_ += transit_s_;
+    const double relaxed = (sim.time() - scene_.loading.ramp_time_s) / transit_s_;
+    const double ke = sim.kinetic_energy(), stored = std::abs(sim.energy().internal_work);
+    const double target = scene_.loading.normal_stress_Pa;
+    const bool normal_ok =
+        target == 0 || std::abs(normal_stress(sim) / target - 1) < kSettleNormal;
+    if ((relaxed >= kSettleMinTransits && ke <= kSettleKinetic * stored + 1e-15 && normal_ok) ||
+        relaxed >= kSettleMaxTransits)
+      start_shear(sim);
+    return;
+  }
+  const double tau = shear_stress(sim);
+  if (tau > peak_tau_) {
+    peak_tau_ = tau;
+    normal_at_peak_ = normal_stress(sim);
+  }
+  if (sim.steps() % check_every_ == 0 && sim.broken_pairs() > 0 && !fractured_)
+    fractured_ = layer_fractured(sim);
+}
+
+Reading ShearProtocol::reading(const Simulation& sim) const {
+  return {shear_strain(sim), shear_stress(sim)};
+}
+
+std::vector<SeriesColumn> ShearProtocol::series_columns(const Simulation& sim) const {
+  std::vector<SeriesColumn> c = {
+      {"shear_strain", [this](const Simulation& s) { return shear_strain(s); }},
+      {"shear_stress_Pa", [this](const Simulation& s) { return shear_stress(s); }},
+      {"normal_stress_Pa", [this](const Simulation& s) { return normal_stress(s); }},
+      {"stage", [this](const Simulation&) { return double(stage_); }},
+  };
+  for (auto& col : common_series_columns()) c.push_back(std::move(col));
+  if (sim.stages().fluid) {
+    const std::uint32_t centre = centre_;
+    c.push_back({"pore_pressure_centre_Pa",
+                 [centre](const Simulation& s) { return s.elements().pore_pressure[centre]; }});
+  }
+  return c;
+}
+
+std::int64_t ShearProtocol::steps_guess(const Simulation& sim) const {
+  const Material& m = *scene_.interface;
+  const double gamma_guess = 1.5 * m.compressive_strength_Pa / m.shear_modulus_Pa;
+  return std::int64_t((2 * scene_.loading.ramp_time_s + 10 * transit_s_) / sim.dt() +
+                      gamma_guess / (scene_.loading.strain_rate_1_s * sim.dt()));
+}
+
+StopDecision ShearProtocol::stop(const Simulation&, const Reading& now, const RunProgress& pr) const {
+  if (stage_ < 2) return {};
+  const auto& lim = scene_.limits;
+  if (fractured_)
+    return {true, "ok",
+            fmt::format("the layer fractured: {:.0f}% of the pairs across one of its row gaps broke",
+                        100 * kBandBroken)};
+  if (pr.broken_pairs > 0 && now.stress < lim.stop_drop_fraction * pr.peak_stress)
+    return {true, "ok", fmt::format("shear stress fell below {} of its peak", lim.stop_drop_fraction)};
+  if (now.strain >= lim.max_strain)
+    return {true, "max_strain", fmt::format("reached run.max_strain = {}", lim.max_strain)};
+  return {};
+}
+
+nlohmann::json ShearProtocol::derived_outcomes() const {
+  nlohmann::json o = nlohmann::json::object();
+  if (!scene_.fluid) return o;
+  const double k = scene_.solid.permeability_m2, L = scene_.height_m;
+  const double A = k > 0 ? scene_.fluid->viscosity_Pa_s * scene_.loading.strain_rate_1_s * L * L / (4 * k)
+                         : INFINITY;
+  o["a_fluid_shear_Pa"] = std::isfinite(A) ? nlohmann::json(A) : nlohmann::json(nullptr);
+  return o;
+}
+
+nlohmann::json ShearProtocol::outcomes(const Simulation&) const {
+  nlohmann::json o = stage1_;
+  o["normal_stress_at_peak_Pa"] = normal_at_peak_;
+  o["layer_fractured"] = fractured_;
+  return o;
+}
+
+nlohmann::json ShearProtocol::derived(const Simulation& sim) const {
+  const Lattice& L = sim.lattice();
+  const auto [first, n] = layer_rows(L.rows, L.row_spacing(), scene_.interface_width_m);
+  return {{"rows", L.rows},
+          {"elements_per_row", L.per_row},
+          {"period_m", L.period_x},
+          {"height_between_surfaces_m", L.platen_distance()},
+          {"interface_first_row", first},
+          {"interface_rows", n},
+          {"interface_width_fraction", double(n) / double(L.rows - 1)},
+          {"interface_width_rounding", "round(L0 / row spacing), at least 1, centred"},
+          {"ramp_time_s", scene_.loading.ramp_time_s},
+          {"wave_transit_s", L.platen_distance() / sim.p_wave_speed()},
+          {"shear_velocity_m_s", scene_.loading.strain_rate_1_s * L.platen_distance()},
+          {"stage1_rule", fmt::format("at least {} transits after the ramp, kinetic energy below "
+                                      "{} of the stored energy, normal stress within {} of "
+                                      "sigma_N; at most {} transits",
+                                      kSettleMinTransits, kSettleKinetic, kSettleNormal,
+                                      kSettleMaxTransits)}};
+}
+
+// Profiles across the layer: pore pressure and mean stress averaged over each row, against y.
+void ShearProtocol::take_profile(const Simulation& sim, ProbeProfile& p) const {
+  const auto& e = sim.elements();
+  const auto& L = sim.lattice();
+  const bool wet = !e.pore_pressure.empty(), strain = !e.szz.empty();
+  std::vector<double> y(L.rows, 0), P(L.rows, 0), m(L.rows, 0), c(L.rows, 0);
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const int r = L.row[i];
+    y[r] += e.y[i];
+    P[r] += wet ? e.pore_pressure[i] : 0.0;
+    m[r] += (e.sxx[i] + e.syy[i] + (strain ? e.szz[i] : 0.0)) / 3;
+    c[r] += 1;
+  }
+  p.coordinate = "y_m";
+  p.x.resize(L.rows);
+  p.pressure.resize(L.rows);
+  p.mean.resize(L.rows);
+  for (int r = 0; r < L.rows; ++r) {
+    p.x[r] = y[r] / c[r];
+    p.pressure[r] = P[r] / c[r];
+    p.mean[r] = m[r] / c[r];
+  }
+}
+
+}  // namespace hca

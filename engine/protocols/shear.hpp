@@ -1,0 +1,83 @@
+#pragma once
+// Constrained shear of a fluid-saturated elastic-plastic interface layer between elastic blocks
+// (paper sec. 4, model.md 7.2): plane strain, periodic in x with period sample.width, height
+// L = sample.height, a layer of sample.interface_width (L0, a whole number of rows) in the middle.
+//
+// Layout: material 0 = the blocks (solid.*: elastic, unbreakable by default), material 1 = the
+// layer (interface.*, each key defaulting to the solid's, with plasticity and fracture on, b = 1
+// and the hardening of docs/model.md). Pairs across the layer's faces mix the two materials
+// (docs/model.md): they are elastic and unbreakable because the blocks are.
+// Boundary groups: the bottom row ("bottom") and the top row ("top"), rigid surfaces bonded to the
+// sample (held in x), Love arm sqrt(3) d / 4.
+// Stage 1 (pre-load): both surfaces are servo-controlled rigid bodies in y (engine/boundary.hpp)
+//   pressing with sigma_N, ramped over loading.ramp_time, then held while the sample relaxes: the
+//   stage ends when at least 5 P-wave transits L/c_P have passed since the ramp, the kinetic
+//   energy is below 1e-6 of the stored energy and the normal stress is within 0.1% of sigma_N
+//   (checked once per transit); at most 400 transits.
+// Stage 2 (shear): the surfaces stop in y (L fixed) and move in x, top +V/2, bottom -V/2,
+//   V = strain_rate L, after a sinusoidal ramp of loading.ramp_time. A held fluid face
+//   (fluid.boundary_top/bottom = "held") keeps the pore pressure its row has at that moment.
+// Readings: shear strain = relative x displacement of the surfaces since stage 2 / L; shear
+// stress tau = (x reaction of top - bottom) / (2 period); normal stress likewise in y
+// (compression positive). Stop: after the first broken pair, tau below run.stop_drop_fraction of
+// its peak, or the layer fractured: 90% of the linked pairs crossing one of its internal row gaps
+// broken (a through-going band; checked every 50 steps) (status ok); run.max_strain (max_strain).
+#include <memory>
+
+#include "engine/protocol.hpp"
+#include "engine/scene.hpp"
+
+namespace hca {
+
+struct SceneReader;
+
+class ShearProtocol : public Protocol {
+ public:
+  explicit ShearProtocol(const Scene& scene) : scene_(scene) {}
+  static void resolve_sample(SceneReader& reader, Scene& scene);
+  static Material solid_defaults();
+  static void resolve(SceneReader& reader, Scene& scene);
+  static std::unique_ptr<Protocol> make(const Scene& scene);
+  // Rows of the layer for a lattice of `rows` rows at spacing s: round(L0 / s), at least 1,
+  // centred (first row, count).
+  static std::pair<int, int> layer_rows(int rows, double row_spacing, double L0);
+
+  const char* kind() const override { return "shear"; }
+  std::vector<Material> materials() const override { return {scene_.solid, *scene_.interface}; }
+  std::uint16_t material_of(const Lattice& L, std::size_t i) const override;
+  void setup(Simulation& sim) override;
+  void after_step(Simulation& sim) override;
+  Reading reading(const Simulation& sim) const override;
+  std::vector<SeriesColumn> series_columns(const Simulation& sim) const override;
+  std::int64_t steps_guess(const Simulation& sim) const override;
+  StopDecision stop(const Simulation& sim, const Reading& now,
+                    const RunProgress& progress) const override;
+  nlohmann::json derived_outcomes() const override;
+  nlohmann::json outcomes(const Simulation& sim) const override;
+  nlohmann::json derived(const Simulation& sim) const override;
+  std::uint32_t probe_element() const override { return centre_; }
+  void take_profile(const Simulation& sim, ProbeProfile& p) const override;
+
+  int stage() const { return stage_; }
+  double shear_stress(const Simulation& sim) const;   // Pa
+  double normal_stress(const Simulation& sim) const;  // Pa, compression positive
+  double shear_strain(const Simulation& sim) const;
+
+ private:
+  void start_shear(Simulation& sim);
+  bool layer_fractured(const Simulation& sim) const;
+
+  Scene scene_;
+  std::size_t top_ = 0, bottom_ = 0;
+  int first_layer_row_ = 0, layer_row_count_ = 0;
+  std::uint32_t centre_ = 0;
+  double L_ = 0, period_ = 0, transit_s_ = 0;
+  int stage_ = 1;
+  double next_check_s_ = 0, stage2_start_s_ = 0, offset_x_ = 0;
+  std::int64_t check_every_ = 50;
+  bool fractured_ = false;
+  nlohmann::json stage1_ = nlohmann::json::object();  // the state at the end of stage 1
+  double peak_tau_ = 0, normal_at_peak_ = 0;
+};
+
+}  // namespace hca
