@@ -43,6 +43,7 @@ struct ProbeProfile {
   std::string label;              // "peak", "strain_0.001", ...
   double strain = 0, stress = 0;  // in the loading sense
   std::string coordinate = "x_m";  // what `x` holds (the line's coordinate)
+  std::string strain_name = "axial_strain", stress_name = "axial_stress_Pa";  // the reading's
   std::vector<double> x, pressure, mean;  // m, Pa (absolute), Pa (tension positive)
 };
 

@@ -41,8 +41,10 @@ void write_series_csv(const std::filesystem::path& path, const Series& s) {
 void write_profiles_csv(const std::filesystem::path& path, const std::vector<ProbeProfile>& ps) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  const std::string coord = ps.empty() ? "x_m" : ps.front().coordinate;
-  f << "label,axial_strain,axial_stress_Pa," << coord << ",pore_pressure_Pa,sigma_mean_Pa\n";
+  const ProbeProfile names;
+  const ProbeProfile& first = ps.empty() ? names : ps.front();
+  f << "label," << first.strain_name << "," << first.stress_name << "," << first.coordinate
+    << ",pore_pressure_Pa,sigma_mean_Pa\n";
   for (const auto& p : ps)
     for (std::size_t k = 0; k < p.x.size(); ++k)
       f << p.label << "," << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", p.strain,

@@ -162,7 +162,9 @@ void Simulation::pair_increments() {
 // pore volume (laws/pore_fluid.hpp); it also carries the mass that filtration moved since.
 template <bool PlaneStrain, bool Fluid, bool Uniform>
 void Simulation::element_strain_impl() {
-  const ElementLaws uniform = laws_[0];  // the uniform path reads the one material's laws once
+  // the uniform path (one material, StageList::uniform_materials) reads its laws once
+  assert(!Uniform || materials_.size() == 1);
+  const ElementLaws uniform = laws_.front();
   std::int64_t floored = 0, no_root = 0;
   const std::size_t N = e_.size();
   for (std::size_t i = 0; i < N; ++i) {

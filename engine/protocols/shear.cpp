@@ -341,7 +341,9 @@ void ShearProtocol::take_profile(const Simulation& sim, ProbeProfile& p) const {
     m[r] += (e.sxx[i] + e.syy[i] + (strain ? e.szz[i] : 0.0)) / 3;
     c[r] += 1;
   }
-  p.coordinate = "y_m";
+  p.coordinate = "y_m";  // the row's mean height
+  p.strain_name = "shear_strain";
+  p.stress_name = "shear_stress_Pa";
   p.x.resize(L.rows);
   p.pressure.resize(L.rows);
   p.mean.resize(L.rows);

@@ -138,3 +138,33 @@ TEST(Shear, BadInputIsRefused) {
     EXPECT_NE(std::string(e.what()).find("shear scene"), std::string::npos);
   }
 }
+
+// The interface's uniaxial compression diagram (docs/model.md, the choice of its hardening):
+// plane stress, dry, the layer's material as a uniaxial sample. It leaves the elastic line at
+// 0.8 sigma_c (Y0 = 21.7 MPa with beta = 0.57: 56 MPa) and fails at sigma_c after hardening with
+// h = 2 GPa (a plastic shear strain of 0.27%). Measured: 56.3 and 69.8 MPa; tolerance 1%.
+TEST(Shear, InterfaceUniaxialDiagramYieldsAtFourFifthsOfSigmaCAndFailsAtSigmaC) {
+  const Material m = *shear_scene({}).interface;
+  auto num = [](double v) { return std::to_string(v); };
+  const Scene s = test::scene_of(
+      {"sample.element_size=0.0005", "loading.strain_rate=25", "solid.plasticity=true",
+       "solid.hardening_modulus=" + num(m.hardening_modulus_Pa),
+       "solid.yield_stress=" + num(m.yield_stress_Pa),
+       "solid.internal_friction=" + num(m.internal_friction), "solid.dilatancy=" + num(m.dilatancy)});
+  const auto r = run_scene(s);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  const auto& cols = r.series.columns;
+  const auto ie = std::size_t(std::find(cols.begin(), cols.end(), "axial_strain") - cols.begin());
+  const auto is = std::size_t(std::find(cols.begin(), cols.end(), "axial_stress_Pa") - cols.begin());
+  double yield = 0;
+  for (const auto& row : r.series.rows)
+    if (row[is] > 1e6 && row[is] < 0.995 * m.young_modulus_Pa * row[ie]) {
+      yield = row[is];
+      break;
+    }
+  const double peak = r.outcomes["strength_Pa"].get<double>(), sc = m.compressive_strength_Pa;
+  std::printf("interface diagram: yield %.2f MPa (0.8 sigma_c = %.1f), peak %.2f MPa\n", yield / 1e6,
+              0.8 * sc / 1e6, peak / 1e6);
+  EXPECT_NEAR(yield / (0.8 * sc), 1.0, 0.01);
+  EXPECT_NEAR(peak / sc, 1.0, 0.01);
+}
