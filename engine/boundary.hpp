@@ -20,7 +20,9 @@
 // work of every drive in both directions. A group whose reaction acts on the elements' outer face
 // has a Love arm (the row's offset from that face, sqrt(3) d / 4 for a hexagonal row): the
 // reaction then enters the elements' Love stress (model.md 11.4).
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <functional>
 #include <string>
 #include <vector>
@@ -44,6 +46,17 @@ struct AxisDrive {
       case DriveKind::servo: return "servo";
       default: return "free";
     }
+  }
+};
+
+// The smooth start of a drive (model.md 2, 10.13): a sinusoidal rise from 0 at t0 to 1 at
+// t0 + duration, then 1: 0.5 (1 - cos(pi (t - t0) / duration)).
+struct SmoothRamp {
+  double t0 = 0, duration = 0;
+  double operator()(double t) const {
+    const double s = t - t0;
+    if (s >= duration || duration <= 0) return 1.0;
+    return s <= 0 ? 0.0 : 0.5 * (1 - std::cos(std::numbers::pi * s / duration));
   }
 };
 

@@ -126,10 +126,7 @@ void ShearProtocol::setup(Simulation& sim) {
   top.love_arm_m = std::sqrt(3.0) / 4 * L.d;
   bottom.love_arm_m = -top.love_arm_m;
   const double ramp = scene_.loading.ramp_time_s, sn = scene_.loading.normal_stress_Pa;
-  auto smooth = [ramp](double t) {
-    if (t >= ramp || ramp <= 0) return 1.0;
-    return 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
-  };
+  const SmoothRamp smooth{0, ramp};
   // stage 1: servo surfaces pressing with sigma_N (force per width on the group, +y), held in x
   top.y = AxisDrive::servo([sn, smooth](double t) { return -sn * smooth(t); });
   bottom.y = AxisDrive::servo([sn, smooth](double t) { return sn * smooth(t); });
@@ -191,11 +188,7 @@ void ShearProtocol::start_shear(Simulation& sim) {
   stage1_["stage1_kinetic_energy_J"] = sim.kinetic_energy();
   auto& g = sim.groups();
   const double V = scene_.loading.strain_rate_1_s * L_, t2 = t;
-  auto smooth = [ramp, t2](double tt) {
-    const double s = tt - t2;
-    if (s >= ramp || ramp <= 0) return 1.0;
-    return s <= 0 ? 0.0 : 0.5 * (1 - std::cos(std::numbers::pi * s / ramp));
-  };
+  const SmoothRamp smooth{t2, ramp};
   g[top_].y = g[bottom_].y = AxisDrive::velocity([](double) { return 0.0; });
   g[top_].x = AxisDrive::velocity([V, smooth](double tt) { return 0.5 * V * smooth(tt); });
   g[bottom_].x = AxisDrive::velocity([V, smooth](double tt) { return -0.5 * V * smooth(tt); });

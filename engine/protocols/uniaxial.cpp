@@ -76,11 +76,7 @@ void UniaxialProtocol::setup(Simulation& sim) {
   bottom.love_arm_m = -top.love_arm_m;
 
   // smooth (sinusoidal) ramp to the final platen velocity, traction or force; bottom fixed
-  const double ramp = ld.ramp_time_s;
-  auto smooth = [ramp](double t) {
-    if (t >= ramp || ramp <= 0) return 1.0;
-    return 0.5 * (1 - std::cos(std::numbers::pi * t / ramp));
-  };
+  const SmoothRamp smooth{0, ld.ramp_time_s};
   const AxisDrive x_drive = ld.bonded_platens ? AxisDrive::velocity([](double) { return 0.0; })
                                               : AxisDrive::free_motion();
   const double q = ld.target_stress_Pa * ld.sign;  // tension positive

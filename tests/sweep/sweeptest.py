@@ -71,3 +71,16 @@ values = [60, 80, 100, 120]
 kind = "replicates"
 n = {reps}
 """
+
+
+# Checks that report and go on: a test calls expect() for each claim and exits 1 at its end if
+# `failures` is not empty.
+failures = []
+
+
+def expect(cond, what, p=None):
+    if cond:
+        print(f"ok: {what}")
+    else:
+        failures.append(what)
+        print(f"FAIL: {what}" + (f"\n  rc={p.returncode}\n  stdout: {p.stdout[:1500]}\n  stderr: {p.stderr[:900]}" if p else ""))

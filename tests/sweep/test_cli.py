@@ -10,15 +10,8 @@ import sys
 import sweeptest as T
 
 work = T.workdir("cli")
-failures = []
-
-
-def expect(cond, what, p=None):
-    if cond:
-        print(f"ok: {what}")
-    else:
-        failures.append(what)
-        print(f"FAIL: {what}" + (f"\n  rc={p.returncode}\n  stdout: {p.stdout[:600]}\n  stderr: {p.stderr[:900]}" if p else ""))
+failures = T.failures
+expect = T.expect
 
 
 scene = os.path.join(T.DATA, "tiny-scene.toml")

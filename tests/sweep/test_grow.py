@@ -8,15 +8,8 @@ import sys
 import sweeptest as T
 
 work = T.workdir("grow")
-failures = []
-
-
-def expect(cond, what, p=None):
-    if cond:
-        print(f"ok: {what}")
-    else:
-        failures.append(what)
-        print(f"FAIL: {what}" + (f"\n  rc={p.returncode}\n  stdout: {p.stdout[:1500]}\n  stderr: {p.stderr[:900]}" if p else ""))
+failures = T.failures
+expect = T.expect
 
 
 def study(name, rates, reps):

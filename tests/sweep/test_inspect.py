@@ -10,15 +10,8 @@ import sys
 import sweeptest as T
 
 work = T.workdir("inspect")
-failures = []
-
-
-def expect(cond, what, p=None):
-    if cond:
-        print(f"ok: {what}")
-    else:
-        failures.append(what)
-        print(f"FAIL: {what}" + (f"\n  rc={p.returncode}\n  stdout: {p.stdout[:900]}\n  stderr: {p.stderr[:900]}" if p else ""))
+failures = T.failures
+expect = T.expect
 
 
 # A private copy of the base scene, so that it can be deleted later.
