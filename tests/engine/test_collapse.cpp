@@ -3,6 +3,9 @@
 // low-resolution scan over k and eta ends every run with a finite strength or a classified status.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -38,7 +41,10 @@ TEST(Collapse, SameAFluidSameStrength) {
     EXPECT_NEAR((*o)["a_fluid_Pa"].get<double>() / a0, 1.0, 1e-12);
     for (const char* key : {"strength_Pa", "first_failure_stress_Pa"}) {
       const double r = (*o)[key].get<double>() / base[key].get<double>();
-      EXPECT_NEAR(r, 1.0, 0.02) << key;
+      std::printf("collapse: %s ratio %.5f\n", key, r);
+      // measured: peak -0.16% (the slow and the narrow route), first failure -0.004%; the
+      // first failure depends on A alone (model.md 11.14), the peak also on the post-failure path
+      EXPECT_NEAR(r, 1.0, std::string(key) == "strength_Pa" ? 0.005 : 5e-4) << key;
     }
   }
 }

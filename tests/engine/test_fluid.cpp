@@ -2,6 +2,8 @@
 // and drained limits, and the agreement of the two filtration schemes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <numbers>
 
@@ -169,13 +171,14 @@ TEST(Fluid, TerzaghiConsolidation) {
   }
 }
 
-// Undrained (k = 0) strength with the "stress" rule is eq. 11 within 3% (verification.md sec. 4:
-// 62.82 MPa for b = 0.1, 32.65 MPa for b = 1; measured -0.05% and -0.3%, the equation of state's
-// nonlinearity, model.md 11.11).
+// Undrained (k = 0) strength with the "stress" rule is eq. 11 within 0.5% (verification.md sec. 4:
+// 62.82 MPa for b = 0.1, 32.65 MPa for b = 1; measured -0.02% and -0.27%, the equation of state's
+// nonlinearity, model.md 11.11; 0.5% of sigma_min is 4% of the Fig. 1a transition).
 TEST(Fluid, UndrainedStrengthIsEq11) {
   for (const auto& [b, expected] : {std::pair{"0.1", 62.82e6}, std::pair{"1", 32.65e6}}) {
     const double st = strength(wet({"solid.permeability=0", std::string("solid.pore_pressure_factor=") + b}));
-    EXPECT_NEAR(st / expected, 1.0, 0.03) << "b = " << b << ": " << st;
+    std::printf("undrained b = %s: %.5f of eq. 11\n", b, st / expected);
+    EXPECT_NEAR(st / expected, 1.0, 0.005) << "b = " << b << ": " << st;
   }
 }
 
@@ -212,4 +215,55 @@ TEST(Fluid, ExplicitAndImplicitFiltrationAgree) {
   const double ex = strength(wet({"solid.permeability=1e-14", "fluid.filtration=explicit"}));
   const double im = strength(wet({"solid.permeability=1e-14", "fluid.filtration=implicit"}));
   EXPECT_NEAR(im / ex, 1.0, 0.005) << ex << " vs " << im;
+}
+
+// The same comparison where the explicit scheme takes many sub-steps per step (a small sub-step
+// safety factor: the sub-steps' own error is what is tested), at A = 6.25e6 Pa in the transition;
+// the first failure, which depends on the pressure field alone, is compared too.
+TEST(Fluid, ExplicitWithManySubstepsAgreesWithImplicit) {
+  const auto ex = run_scene(wet({"solid.permeability=1e-14", "fluid.filtration=explicit",
+                                 "fluid.substep_safety=0.005"}));
+  const auto im = run_scene(wet({"solid.permeability=1e-14", "fluid.filtration=implicit"}));
+  ASSERT_EQ(ex.status, "ok");
+  ASSERT_EQ(im.status, "ok");
+  const auto n = ex.outcomes["filtration_max_substeps"].get<std::int64_t>();
+  EXPECT_GE(n, 20) << "explicit sub-steps per step";
+  auto ratio = [&](const char* key) {
+    return im.outcomes[key].get<double>() / ex.outcomes[key].get<double>();
+  };
+  std::printf("explicit x%lld vs implicit: strength %.5f, first failure %.5f\n", (long long)n,
+              ratio("strength_Pa"), ratio("first_failure_stress_Pa"));
+  // measured (34 sub-steps): 2e-5 and 1e-5 apart; tolerance 0.1%
+  EXPECT_NEAR(ratio("strength_Pa"), 1.0, 0.001);
+  EXPECT_NEAR(ratio("first_failure_stress_Pa"), 1.0, 0.001);
+}
+
+// Zero-strain Biot patch (model.md 3.2): a pressure change dP at fixed strain (fluid added to
+// every element, no motion) gives the Biot stress sigma_ab = -a dP delta_ab in every interior
+// element (plane strain: sigma_zz too), through the element stage, the pair law and the Love sum.
+TEST(Fluid, ZeroStrainBiotPatch) {
+  const Scene s = wet({"scene.plane=strain", "sample.width=0.004", "sample.height=0.004",
+                       "sample.element_size=0.0005", "sample.periodic_x=true",
+                       "solid.permeability=0", "fluid.pore_volume_rule=biot"});
+  Simulation sim(s);
+  auto& e = sim.elements();
+  for (auto& m : e.fluid_mass) m *= 1 + 1e-4;
+  sim.pair_increments();  // zero velocities: zero strain
+  sim.element_strain();
+  sim.pair_stress();
+  sim.love_stress();
+  const double a = sim.materials()[0].biot_a;
+  const auto& L = sim.lattice();
+  int checked = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (L.row[i] == 0 || L.row[i] == L.rows - 1) continue;  // free faces: partial Love sums
+    const double dP = e.pore_pressure[i] - 0.1e6;
+    ASSERT_GT(dP, 1e4);
+    EXPECT_NEAR(e.sxx[i] / (-a * dP), 1.0, 1e-9) << i;
+    EXPECT_NEAR(e.syy[i] / (-a * dP), 1.0, 1e-9) << i;
+    EXPECT_NEAR(e.szz[i] / (-a * dP), 1.0, 1e-9) << i;
+    EXPECT_NEAR(e.sxy[i] / (a * dP), 0.0, 1e-9) << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
 }

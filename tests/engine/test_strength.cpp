@@ -4,6 +4,8 @@
 // covers boundary-layer and rate effects).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "engine/run.hpp"
 #include "scene_helpers.hpp"
 
@@ -15,7 +17,10 @@ TEST(DryStrength, CompressionReachesSigmaC) {
   const RunResult r = run_scene(s);
   ASSERT_EQ(r.status, "ok") << r.message;
   const double strength = r.outcomes["strength_Pa"].get<double>();
-  EXPECT_NEAR(strength / 70e6, 1.0, 0.03) << strength;
+  std::printf("dry compression: %.5f sigma_c\n", strength / 70e6);
+  // measured +0.135% (W/d = 40: the first break decided at the 1e-3 level, model.md 11.7);
+  // 0.5% is 5% of the Fig. 1a transition (7 MPa), so a shift of the effect we study shows
+  EXPECT_NEAR(strength / 70e6, 1.0, 0.005) << strength;
   RecordProperty("strength_ratio", std::to_string(strength / 70e6));
 }
 
@@ -25,7 +30,9 @@ TEST(DryStrength, TensionReachesSigmaCOverLambda) {
   const RunResult r = run_scene(s);
   ASSERT_EQ(r.status, "ok") << r.message;
   const double strength = r.outcomes["strength_Pa"].get<double>();
-  EXPECT_NEAR(strength / (70e6 / 3), 1.0, 0.03) << strength;
+  std::printf("dry tension: %.5f sigma_c / lambda\n", strength / (70e6 / 3));
+  // measured -0.19%; tolerance 0.5% as for compression
+  EXPECT_NEAR(strength / (70e6 / 3), 1.0, 0.005) << strength;
   RecordProperty("strength_ratio", std::to_string(strength / (70e6 / 3)));
 }
 
