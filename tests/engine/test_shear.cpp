@@ -209,3 +209,53 @@ TEST(Shear, TwoRatesAtTheSameAPrimeGiveTheSameStrength) {
               tau[1] / 1e6);
   EXPECT_NEAR(tau[0] / tau[1], 1.0, 0.01);
 }
+
+// Filtration stability under the "stress" rule in plane strain, where its fixed-strain feedback is
+// strongest (g = 0.74, model.md 11b item 13): the explicit sub-steps are sized by (1 - g) x bound
+// and carry the feedback. The unstable mode would be a period-2 oscillation of the outer
+// elements, capped by the P >= 0 floor: here the pressure of the surface rows must change
+// smoothly from step to step (its step-to-step change reverses sign in under 5% of the steps)
+// and never reach the floor. A' = 20 MPa, after the pre-load, through the first 2000 shear steps.
+TEST(Shear, StressRuleFiltrationHasNoPeriodTwoOscillation) {
+  const double perm = 1e-3 * 25 * 0.01 * 0.01 / (4 * 20e6);
+  const Scene s = shear_scene({"fluid.viscosity=1e-3", fmt::format("solid.permeability={}", perm),
+                               "fluid.pore_volume_rule=stress"});
+  Simulation sim(s);
+  ASSERT_TRUE(sim.stages().filtration);
+  ASSERT_FALSE(sim.stages().implicit_filtration);
+  auto& proto = dynamic_cast<ShearProtocol&>(sim.protocol());
+  while (proto.stage() < 2) {
+    sim.step();
+    proto.after_step(sim);
+  }
+  const auto& top = sim.group("top").elements;
+  const auto& bottom = sim.group("bottom").elements;
+  const auto& e = sim.elements();
+  std::vector<double> prev, prev_change;
+  std::int64_t reversals = 0, changes = 0;
+  for (int n = 0; n < 2000; ++n) {
+    sim.step();
+    proto.after_step(sim);
+    std::vector<double> now;
+    for (const auto* row : {&top, &bottom})
+      for (const auto i : *row) now.push_back(e.pore_pressure[i]);
+    if (!prev.empty()) {
+      std::vector<double> change(now.size());
+      for (std::size_t k = 0; k < now.size(); ++k) change[k] = now[k] - prev[k];
+      if (!prev_change.empty())
+        for (std::size_t k = 0; k < now.size(); ++k) {
+          if (std::abs(change[k]) < 1e-3 || std::abs(prev_change[k]) < 1e-3) continue;  // still
+          ++changes;
+          reversals += (change[k] > 0) != (prev_change[k] > 0);
+        }
+      prev_change = change;
+    }
+    prev = now;
+  }
+  std::printf("stress rule, plane strain: %lld sign reversals in %lld step-to-step changes; "
+              "floored elements %lld\n", (long long)reversals, (long long)changes,
+              (long long)sim.fluid_ledger().ever_floored);
+  EXPECT_GT(changes, 1000);
+  EXPECT_LT(double(reversals), 0.05 * double(changes));
+  EXPECT_EQ(sim.fluid_ledger().ever_floored, 0);
+}
