@@ -24,7 +24,8 @@ std::string parameters_markdown() {
   empty.mark_table("fluid");
   const auto defaults = resolve_scene(empty).resolved;
   for (const auto& s : param_specs()) {
-    const char* type = s.type == ParamType::real      ? "real"
+    const char* type = s.type == ParamType::real_list ? "list of reals"
+                       : s.type == ParamType::real    ? "real"
                        : s.type == ParamType::integer ? "integer"
                        : s.type == ParamType::boolean ? "boolean"
                                                       : "text";
@@ -51,7 +52,8 @@ void add_params_command(CLI::App& app) {
     const auto defaults = resolve_scene(empty).resolved;
     bool first = true;
     for (const auto& s : param_specs()) {
-      const char* type = s.type == ParamType::real      ? "real"
+      const char* type = s.type == ParamType::real_list ? "list of reals"
+                       : s.type == ParamType::real    ? "real"
                          : s.type == ParamType::integer ? "integer"
                          : s.type == ParamType::boolean ? "boolean"
                                                         : "text";

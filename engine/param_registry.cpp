@@ -159,6 +159,13 @@ std::vector<ParamSpec> build() {
   v.push_back(nonneg("output.profile_every_strain", "-",
                      "write probe profiles every this much axial strain (0: at the peak only)"));
   v.back().identity = false;
+  {
+    ParamSpec l = spec("output.profile_strains", ParamType::real_list, "-",
+                       "write probe profiles at these strains (loading sense; the shear scene: shear "
+                       "strain), besides the peak");
+    l.identity = false;
+    v.push_back(l);
+  }
   v.push_back(nonneg("output.profile_every_time", "s",
                      "write probe profiles every this much simulated time (0: none)"));
   v.back().identity = false;

@@ -58,6 +58,8 @@ std::string ParamSpec::allowed_text() const {
     }
     case ParamType::integer:
       return fmt::format("an integer in [{}, {}]", lo, hi);
+    case ParamType::real_list:
+      return "positive numbers in ascending order: a TOML array [a, b, ...] or a,b,... with --set";
     case ParamType::real: {
       std::string unit_s = unit == "-" ? "" : " " + unit;
       if (std::isinf(hi))
@@ -66,6 +68,39 @@ std::string ParamSpec::allowed_text() const {
     }
   }
   return "";
+}
+
+std::vector<double> parse_real_list(const std::string& canonical) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start < canonical.size()) {
+    std::size_t end = canonical.find(',', start);
+    if (end == std::string::npos) end = canonical.size();
+    std::string item = canonical.substr(start, end - start);
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    double d = 0;
+    auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), d);
+    if (ec != std::errc() || p != item.data() + item.size() || item.empty())
+      throw std::invalid_argument("'" + item + "' is not a number");
+    out.push_back(d);
+    start = end + 1;
+  }
+  return out;
+}
+
+// A list value as its canonical text, checked: positive, finite, ascending.
+static std::string canonical_list(const ParamSpec& s, const std::vector<double>& xs,
+                                  const std::string& shown, const SourceLoc& where) {
+  std::string out;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    if (!(std::isfinite(xs[k]) && xs[k] > 0) || (k > 0 && !(xs[k] > xs[k - 1])))
+      throw InputError(where, s.key, shown, "the numbers must be positive and ascending",
+                       s.allowed_text());
+    if (k) out.push_back(',');
+    out.append(fmt::format("{}", xs[k]));
+  }
+  return out;
 }
 
 static void check_value(const ParamSpec& s, const ParamValue& v, const SourceLoc& where) {
@@ -82,6 +117,10 @@ static void check_value(const ParamSpec& s, const ParamValue& v, const SourceLoc
       for (const auto& c : s.choices)
         if (c == t) return;
       fail("unknown choice");
+      return;
+    }
+    case ParamType::real_list: {
+      if (!std::holds_alternative<std::string>(v)) fail("expected a list of numbers");
       return;
     }
     case ParamType::integer: {
@@ -161,6 +200,17 @@ void read_scene_table(const toml::table& root, const std::string& file, ParamSet
       const std::string key = tname + "." + std::string(k.str());
       const SourceLoc where = loc_of(node, file);
       ParamValue v;
+      const ParamSpec* spec = find_param_spec(key);
+      if (const auto* arr = node.as_array(); arr && spec && spec->type == ParamType::real_list) {
+        std::vector<double> xs;
+        for (const auto& item : *arr) {
+          if (auto d = item.value<double>()) xs.push_back(*d);
+          else throw InputError(loc_of(item, file), key, "", "expected a number in the list",
+                                spec->allowed_text());
+        }
+        into.set(key, canonical_list(*spec, xs, "[...]", where), where);
+        continue;
+      }
       if (auto b = node.value_exact<bool>()) v = *b;
       else if (auto i = node.value_exact<std::int64_t>()) v = *i;
       else if (auto d = node.value_exact<double>()) v = *d;
@@ -235,6 +285,17 @@ ParamValue parse_value(const ParamSpec& s, std::string_view text, const SourceLo
       if (ec != std::errc() || p != t.data() + t.size() || t.empty())
         return fail("expected a number");
       return d;
+    }
+    case ParamType::real_list: {
+      if (t.size() >= 2 && t.front() == '[' && t.back() == ']') {
+        t.pop_back();
+        t.erase(0, 1);
+      }
+      try {
+        return canonical_list(s, parse_real_list(t), std::string(text), where);
+      } catch (const std::invalid_argument& e) {
+        return fail(e.what());
+      }
     }
   }
   return fail("unsupported type");

@@ -42,7 +42,9 @@ class InputError : public std::runtime_error {
   const std::string key, value, problem, allowed;
 };
 
-enum class ParamType { real, integer, boolean, text };
+// real_list: ascending positive numbers (a TOML array, or a,b,c with --set), held as the canonical
+// text "a,b,c" (parse_real_list reads it back)
+enum class ParamType { real, integer, boolean, text, real_list };
 using ParamValue = std::variant<bool, std::int64_t, double, std::string>;
 std::string to_string(const ParamValue& v);
 
@@ -96,5 +98,7 @@ void read_scene_table(const toml::table& table, const std::string& file, ParamSe
 void apply_override(ParamSet& set, std::string_view assignment, const std::string& origin);
 // Parses `text` as a value of the key's registered type (numbers accept 1e-3, 1_000 is refused).
 ParamValue parse_value(const ParamSpec& spec, std::string_view text, const SourceLoc& where);
+// The numbers of a real_list value's canonical text ("" is the empty list).
+std::vector<double> parse_real_list(const std::string& canonical);
 
 }  // namespace hca

@@ -88,6 +88,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
   double next_profile = profile_every;
   const double profile_dt = scene.limits.profile_every_time;
   double next_profile_time = profile_dt;
+  std::size_t next_listed = 0;  // the next of output.profile_strains
 
   FieldSnapshot peak_snapshot;
   bool peak_armed = false;  // a new peak was reached and not yet captured
@@ -127,6 +128,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     if (profile_every > 0 && strain >= next_profile) {
       add_profile(fmt::format("strain_{:.6g}", next_profile));
       next_profile += profile_every;
+    }
+    while (next_listed < scene.limits.profile_strains.size() &&
+           strain >= scene.limits.profile_strains[next_listed]) {
+      add_profile(fmt::format("strain_{:.6g}", scene.limits.profile_strains[next_listed]));
+      ++next_listed;
     }
     if (profile_dt > 0 && sim.time() >= next_profile_time) {
       add_profile(fmt::format("time_{:.6g}", next_profile_time));

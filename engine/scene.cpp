@@ -188,6 +188,7 @@ Scene resolve_scene(const ParamSet& given) {
   s.limits.max_time_s = g.real("run.max_time", 0);
   s.limits.profile_every_strain = g.real("output.profile_every_strain", 0);
   s.limits.profile_every_time = g.real("output.profile_every_time", 0);
+  s.limits.profile_strains = g.real_list("output.profile_strains");
   s.limits.series_every = g.integer("output.series_every", 0);
   s.limits.max_wall_s = g.real("output.max_wall_s", 0);
   if (!given.has("output.max_wall_s")) s.resolved.erase("output.max_wall_s");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/material.hpp"
 #include "engine/params.hpp"
@@ -68,6 +69,7 @@ struct RunLimits {
   double max_time_s = 0;          // 0: none
   double profile_every_strain = 0;  // probe profiles every this much strain (0: at the peak only)
   double profile_every_time = 0;    // and every this much simulated time (0: none)
+  std::vector<double> profile_strains;  // and at these strains (ascending)
   double max_wall_s = 0;        // 0: none
   std::int64_t series_every = 0;  // 0: about 2000 rows
 };

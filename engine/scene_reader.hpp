@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/material.hpp"
 #include "engine/params.hpp"
@@ -26,6 +27,16 @@ struct SceneReader {
   }
   std::string text(const std::string& key, const std::string& fallback) {
     return read<std::string>(key, fallback, ParamType::text);
+  }
+  // A real_list key: its numbers (recorded as a JSON array).
+  std::vector<double> real_list(const std::string& key) {
+    const ParamSpec* spec = find_param_spec(key);
+    if (!spec || spec->type != ParamType::real_list)
+      throw std::logic_error("scene reader: key '" + key + "' is not registered as a list");
+    std::vector<double> v;
+    if (const Param* p = set.find(key)) v = parse_real_list(std::get<std::string>(p->value));
+    out[key] = v;
+    return v;
   }
   bool given(const std::string& key) const { return set.has(key); }
   SourceLoc where(const std::string& key) const {

@@ -21,11 +21,41 @@ std::string host_name() {
   return host;
 }
 
+namespace {
+nlohmann::json profiles_json(const std::vector<ProbeProfile>& ps) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : ps)
+    a.push_back({{"label", p.label}, {"strain", p.strain}, {"stress", p.stress},
+                 {"coordinate", p.coordinate}, {"strain_name", p.strain_name},
+                 {"stress_name", p.stress_name}, {"x", p.x}, {"pressure", p.pressure},
+                 {"mean", p.mean}});
+  return a;
+}
+std::vector<ProbeProfile> profiles_from_json(const nlohmann::json& a) {
+  std::vector<ProbeProfile> ps;
+  for (const auto& j : a) {
+    ProbeProfile p;
+    p.label = j.at("label").get<std::string>();
+    p.strain = j.at("strain").get<double>();
+    p.stress = j.at("stress").get<double>();
+    p.coordinate = j.at("coordinate").get<std::string>();
+    p.strain_name = j.at("strain_name").get<std::string>();
+    p.stress_name = j.at("stress_name").get<std::string>();
+    p.x = j.at("x").get<std::vector<double>>();
+    p.pressure = j.at("pressure").get<std::vector<double>>();
+    p.mean = j.at("mean").get<std::vector<double>>();
+    ps.push_back(std::move(p));
+  }
+  return ps;
+}
+}  // namespace
+
 nlohmann::json to_json(const TaskResult& r) {
   return {{"point", r.task.point},     {"run_id", r.task.run_id},   {"attempt", r.task.attempt},
           {"status", r.status},        {"message", r.message},      {"outcomes", r.outcomes},
           {"columns", r.series.columns}, {"rows", r.series.rows},  {"wall_s", r.wall_s},
-          {"fields_file", r.fields_file}, {"worker", r.worker},    {"provenance", r.provenance}};
+          {"fields_file", r.fields_file}, {"worker", r.worker},    {"provenance", r.provenance},
+          {"profiles", profiles_json(r.profiles)}};
 }
 
 TaskResult result_from_json(const nlohmann::json& j) {
@@ -46,6 +76,7 @@ TaskResult result_from_json(const nlohmann::json& j) {
   r.fields_file = j.at("fields_file").get<std::string>();
   r.worker = j.at("worker").get<std::string>();
   r.provenance = j.at("provenance");
+  if (j.contains("profiles")) r.profiles = profiles_from_json(j.at("profiles"));
   return r;
 }
 
@@ -72,6 +103,7 @@ TaskResult execute(const Study& st, const Point& point, const Task& task,
     r.message = res.message;
     r.outcomes = res.outcomes;
     r.series = std::move(res.series);
+    r.profiles = res.profiles;
     if (st.fields && is_finished(r.status)) {
       const std::string rel = "fields/" + task.run_id + ".h5";
       write_fields(results_dir / rel, snaps,

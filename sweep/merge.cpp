@@ -153,11 +153,15 @@ void merge_into(Store& dst, const std::string& out, const std::vector<std::strin
             "CREATE TEMP TABLE better AS SELECT s.run_id FROM src.runs s LEFT JOIN main.runs m "
             "ON m.run_id = s.run_id WHERE m.run_id IS NULL OR ({}) > ({})",
             fmt::format(fmt::runtime(rank), "s"), fmt::format(fmt::runtime(rank), "m")));
-        for (const char* t : {"outcomes", "series", "runs"})
+        for (const char* t : {"outcomes", "series", "profiles", "runs"})
           dst.exec(fmt::format("DELETE FROM main.{} WHERE run_id IN (SELECT run_id FROM temp.better)", t));
         for (const char* t : {"runs", "outcomes", "series"})
           dst.exec(fmt::format(
               "INSERT INTO main.{0} SELECT * FROM src.{0} WHERE run_id IN (SELECT run_id FROM temp.better)", t));
+        // a shard written before schema 3 has no profiles table
+        if (dst.table_exists("src", "profiles"))
+          dst.exec("INSERT INTO main.profiles SELECT * FROM src.profiles "
+                   "WHERE run_id IN (SELECT run_id FROM temp.better)");
         dst.exec("DROP TABLE temp.better");
       });
     } catch (...) {

@@ -55,6 +55,15 @@ CREATE TABLE fits (
   constrained INTEGER NOT NULL, warnings TEXT NOT NULL, n_points INTEGER NOT NULL,
   design_hash TEXT NOT NULL, code_version TEXT NOT NULL, json_file TEXT, result TEXT NOT NULL);
 )sql",
+    // 2 -> 3: probe profiles of each finished run (pore pressure and mean stress along the
+    // protocol's probe line: the uniaxial mid-height row against x, the shear rows against y), so
+    // that profile figures can be drawn from the store alone.
+    R"sql(
+CREATE TABLE IF NOT EXISTS profiles (
+  run_id TEXT NOT NULL, label TEXT NOT NULL, idx INTEGER NOT NULL, strain REAL, stress REAL,
+  coordinate TEXT NOT NULL, position REAL, pore_pressure REAL, sigma_mean REAL,
+  PRIMARY KEY (run_id, label, idx)) WITHOUT ROWID;
+)sql",
 };
 
 // A file: URI for sqlite3_open_v2 (SQLITE_OPEN_URI): characters that end or escape a path are
@@ -245,6 +254,13 @@ Store::~Store() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
+bool Store::table_exists(const std::string& schema, const std::string& table) const {
+  Stmt q(db_, "SELECT COUNT(*) FROM " + schema + ".sqlite_master WHERE type = 'table' AND name = ?1");
+  q.bind(1, table);
+  q.step();
+  return q.integer(0) > 0;
+}
+
 void Store::exec(const std::string& sql) {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
@@ -309,6 +325,7 @@ void Store::write_design(const Study& st, const Design& d) {
     // Runs of an earlier design that no point refers to any more are dropped with their data.
     exec("DELETE FROM outcomes WHERE run_id NOT IN (SELECT run_id FROM points)");
     exec("DELETE FROM series WHERE run_id NOT IN (SELECT run_id FROM points)");
+    exec("DELETE FROM profiles WHERE run_id NOT IN (SELECT run_id FROM points)");
     exec("DELETE FROM runs WHERE run_id NOT IN (SELECT run_id FROM points)");
   });
 }
@@ -359,6 +376,9 @@ void Store::record(const TaskResult& r, int session, bool store_series) {
       Stmt dels(db_, "DELETE FROM series WHERE run_id = ?1");
       dels.bind(1, r.task.run_id);
       dels.run();
+      Stmt delp(db_, "DELETE FROM profiles WHERE run_id = ?1");
+      delp.bind(1, r.task.run_id);
+      delp.run();
     }
     if (good) {
       // Only a finished run's outcomes are results; a failed run keeps them as diagnostics in
@@ -371,6 +391,18 @@ void Store::record(const TaskResult& r, int session, bool store_series) {
         else if (v.is_boolean()) o.bind(3, v.get<bool>() ? 1.0 : 0.0);
         else o.bind_null(3);
         o.run();
+      }
+      {
+        Stmt pr(db_, R"(INSERT INTO profiles (run_id, label, idx, strain, stress, coordinate, position,
+                                              pore_pressure, sigma_mean)
+                        VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9))");
+        for (const auto& p : r.profiles)
+          for (std::size_t k = 0; k < p.x.size(); ++k) {
+            pr.bind(1, r.task.run_id).bind(2, p.label).bind(3, std::int64_t(k)).bind(4, p.strain)
+                .bind(5, p.stress).bind(6, p.coordinate).bind(7, p.x[k]).bind(8, p.pressure[k])
+                .bind(9, p.mean[k]);
+            pr.run();
+          }
       }
       if (store_series) {
         Stmt s(db_, "INSERT INTO series (run_id, name, idx, value) VALUES (?1, ?2, ?3, ?4)");

@@ -15,7 +15,7 @@
 
 namespace hca::sweep {
 
-inline constexpr int kSchemaVersion = 2;  // 1: study, points, runs, outcomes, series, sessions; 2: + fits
+inline constexpr int kSchemaVersion = 3;  // 1: study, points, runs, outcomes, series, sessions; 2: + fits; 3: + profiles
 
 // A prepared statement (RAII). Bind by 1-based index; step() returns true while rows come.
 class Stmt {
@@ -63,6 +63,8 @@ class Store {
   sqlite3* db() const { return db_; }
   const std::string& path() const { return path_; }
   void exec(const std::string& sql);
+  // Whether `schema` (main, or an attached database) has a table of that name.
+  bool table_exists(const std::string& schema, const std::string& table) const;
   // BEGIN IMMEDIATE ... COMMIT around f (ROLLBACK if f throws).
   template <class F>
   void transaction(F&& f) {

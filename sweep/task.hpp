@@ -20,6 +20,7 @@ struct TaskResult {
   std::string message;
   nlohmann::json outcomes = nlohmann::json::object();
   Series series;
+  std::vector<ProbeProfile> profiles;  // the run's probe profiles (engine RunResult::profiles)
   double wall_s = 0;        // wall time of the whole task (set-up, run, fields)
   std::string fields_file;  // HDF5 file written (relative to the results dir), "" if none
   std::string worker;       // "host:pid/thread" or "host:pid/rank N"

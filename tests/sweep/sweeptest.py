@@ -42,9 +42,9 @@ def results(db):
     return rows
 
 
-def query(db, sql):
+def query(db, sql, args=()):
     con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
-    r = con.execute(sql).fetchall()
+    r = con.execute(sql, args).fetchall()
     con.close()
     return r
 
