@@ -41,6 +41,7 @@ Design expand(const Study& st) {
   }
   std::vector<std::size_t> idx(st.factors.size(), 0);
   std::unordered_map<std::string, std::size_t> seen;
+  std::set<std::string> dry_warned;
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t p = 0; p < total; ++p) {
     // Mixed-radix digits, the last factor varying fastest.
@@ -122,6 +123,16 @@ Design expand(const Study& st) {
                        e.problem + " at point " + std::to_string(p) + " (" + describe(pt.values) + ")",
                        e.allowed);
     }
+    if (!pt.scene.fluid)
+      for (const char* key : {"solid.permeability", "solid.porosity", "solid.pore_pressure_factor",
+                              "solid.grain_bulk_modulus"})
+        if (const Param* given = params.find(key); given && !dry_warned.count(key)) {
+          dry_warned.insert(key);
+          d.warnings.push_back(fmt::format(
+              "{}: {} is set, but the scene is dry (no [fluid] table): it acts only through the "
+              "pore fluid and changes nothing; add a [fluid] table to the base to saturate it",
+              given->where.str(), key));
+        }
     pt.run_id = run_id(pt.scene);
     if (!seen.count(pt.run_id)) {
       seen[pt.run_id] = p;

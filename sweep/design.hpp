@@ -24,6 +24,9 @@ struct Design {
   std::string hash;                  // sha256 of the canonical point list (columns, values, run ids)
   // Distinct runs in order of their first point (points with equal physics share one run).
   std::vector<std::size_t> run_points;  // index of the first point of each distinct run
+  // What the user should know before the runs (once each): e.g. a fluid-only key on a dry base,
+  // which has no effect on any point.
+  std::vector<std::string> warnings;
 };
 
 // The most points a design may hold. An expanded point (its resolved scene included) costs about

@@ -214,6 +214,7 @@ int run_sweep(const SweepOptions& o) {
   }
   const Study st = read_study(o.study_file);
   const Design d = expand(st);
+  for (const auto& w : d.warnings) std::cerr << "hca sweep: warning: " << w << "\n";
   const std::string db = db_of(st);
   const fs::path results_dir = dir_of(db);
 

@@ -104,5 +104,20 @@ open(dup, "w").write("a_fluid_Pa,strength_Pa,strength_Pa\n1e5,6e7,6e7\n")
 p = T.hca("fit", "--data", dup, "--law", "logistic", check=False)
 expect(p.returncode == 2 and "dup-fit.csv:1" in p.stderr and "twice" in p.stderr, "fit CSV with a duplicated column", p)
 
+# a fluid-only key swept on a dry base: a warning naming the key and where it is set (it has no
+# effect), before the runs; `hca run` refuses it outright (cli_bad_input)
+dry = T.write_study(os.path.join(work, "dry-k.toml"), """
+[study]
+name = "dry-k"
+[[factor]]
+kind = "grid"
+key = "solid.permeability"
+values = [1e-15, 1e-14]
+""")
+p = T.hca("sweep", dry, "--dry-run", check=False)
+expect(p.returncode == 0 and "warning" in p.stderr and "solid.permeability" in p.stderr
+       and "dry" in p.stderr and "dry-k.toml:" in p.stderr,
+       "a fluid-only key on a dry base is warned about, with its location", p)
+
 if failures:
     sys.exit(f"{len(failures)} failed: {failures}")
