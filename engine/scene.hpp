@@ -17,7 +17,9 @@
 namespace hca {
 
 // Bumped whenever a change of the engine changes the numbers a scene produces.
-inline constexpr const char* kModelVersion = "hca-model-1";
+// hca-model-2: the pore-volume rule sees the plastic return (wet plastic runs moved; uniaxial
+// elastic-brittle results are bit for bit those of hca-model-1, tests/study/test_golden_uniaxial.py)
+inline constexpr const char* kModelVersion = "hca-model-2";
 
 enum class Plane { stress, strain };
 enum class Damping { pair_viscous, local, none };

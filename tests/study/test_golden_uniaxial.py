@@ -4,7 +4,9 @@ The golden files were written by the engine before the protocol seam (model vers
 commit db0f349): three single runs at W/d = 20 (dry; undrained k = 0 with b = 0.1 and b = 1:
 summary outcomes and series) and the results table of the quick Fig. 1 study
 (studies/fig1-quick.toml, 36 runs, exported by `hca export`). This test reruns all of them with
-the current binary and compares every numeric outcome to 1e-6 relative, and the run ids exactly.
+the current binary and compares every numeric outcome to 1e-6 relative. The run ids are not
+compared: the model version moved to hca-model-2 (the pore-volume rule of the plastic return
+changed wet plastic results), and a run id hashes it; the study's rows are matched by point.
 
 Exempt, with the reason:
   * wall_s, element_steps_per_s: machine timing;
@@ -93,7 +95,6 @@ def main():
             now = json.load(f)
         with open(os.path.join(GOLD, name + ".json")) as f:
             gold = json.load(f)
-        check(now["run_id"] == gold["run_id"], f"{name}: run id {now['run_id']} == golden {gold['run_id']}")
         for k, v in gold["outcomes"].items():
             if exempt(k):
                 continue
@@ -120,16 +121,16 @@ def main():
                        capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"hca export exited {p.returncode}:\n{p.stderr}")
-    now = {r["run_id"]: r for r in read_csv(table)}
+    now = {r["point"]: r for r in read_csv(table)}
     gold = read_csv(os.path.join(GOLD, "fig1-quick-results.csv"))
     check(len(now) == len(gold), f"fig1-quick: {len(now)} runs == golden {len(gold)}")
     for g in gold:
-        r = now.get(g["run_id"])
-        check(r is not None, f"fig1-quick: golden run id {g['run_id']} (point {g['point']}) in the table")
+        r = now.get(g["point"])
+        check(r is not None, f"fig1-quick: golden point {g['point']} in the table")
         if r is None:
             continue
         for k, v in g.items():
-            if exempt(k) or k in ("message",):
+            if exempt(k) or k in ("message", "run_id"):
                 continue
             same(r.get(k), v, f"fig1-quick point {g['point']}: {k}")
     print(f"fig1-quick: {len(gold)} runs compared")
