@@ -10,6 +10,25 @@
 
 namespace hca::cli {
 
+namespace {
+const char* type_name(ParamType t) {
+  switch (t) {
+    case ParamType::real_list: return "list of reals";
+    case ParamType::real: return "real";
+    case ParamType::integer: return "integer";
+    case ParamType::boolean: return "boolean";
+    case ParamType::text: return "text";
+  }
+  return "text";
+}
+// What a scene that sets nothing (with a [fluid] table) resolves to.
+nlohmann::json resolved_defaults() {
+  ParamSet empty;
+  empty.mark_table("fluid");
+  return resolve_scene(empty).resolved;
+}
+}  // namespace
+
 std::string parameters_markdown() {
   std::string out =
       "# Scene parameters\n\n"
@@ -20,15 +39,9 @@ std::string parameters_markdown() {
       "every run records the resolved value of every key in its summary.json. The default column\n"
       "is the value a scene that sets nothing (with a [fluid] table) resolves to.\n\n"
       "| key | type | unit | allowed | default | id | meaning |\n|---|---|---|---|---|---|---|\n";
-  ParamSet empty;
-  empty.mark_table("fluid");
-  const auto defaults = resolve_scene(empty).resolved;
+  const auto defaults = resolved_defaults();
   for (const auto& s : param_specs()) {
-    const char* type = s.type == ParamType::real_list ? "list of reals"
-                       : s.type == ParamType::real    ? "real"
-                       : s.type == ParamType::integer ? "integer"
-                       : s.type == ParamType::boolean ? "boolean"
-                                                      : "text";
+    const char* type = type_name(s.type);
     const std::string def = defaults.contains(s.key) ? defaults[s.key].dump() : "(unset)";
     out += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", s.key, type,
                        s.unit.empty() ? "" : s.unit, s.allowed_text(), def,
@@ -47,16 +60,10 @@ void add_params_command(CLI::App& app) {
       return;
     }
     // One block per key: name, unit, type and default; the full meaning; what is allowed.
-    ParamSet empty;
-    empty.mark_table("fluid");
-    const auto defaults = resolve_scene(empty).resolved;
+    const auto defaults = resolved_defaults();
     bool first = true;
     for (const auto& s : param_specs()) {
-      const char* type = s.type == ParamType::real_list ? "list of reals"
-                       : s.type == ParamType::real    ? "real"
-                         : s.type == ParamType::integer ? "integer"
-                         : s.type == ParamType::boolean ? "boolean"
-                                                        : "text";
+      const char* type = type_name(s.type);
       const std::string def = defaults.contains(s.key) ? defaults[s.key].dump() : "none (unset)";
       std::cout << fmt::format("{}{}  [{}]  {}, default {}{}\n    {}\n    allowed: {}\n", first ? "" : "\n", s.key,
                                s.unit.empty() ? "-" : s.unit, type, def, s.identity ? "" : " (output: not in the run id)",

@@ -136,6 +136,14 @@ void ShearProtocol::setup(Simulation& sim) {
   top_ = sim.add_group(std::move(top));
   bottom_ = sim.add_group(std::move(bottom));
   next_check_s_ = ramp + transit_s_;
+  // the pairs across each internal row gap of the layer, for the band criterion
+  gap_pairs_.assign(std::max(0, layer_row_count_ - 1), {});
+  const auto& p = sim.pairs();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const int lo = std::min(L.row[p.i[k]], L.row[p.j[k]]), hi = std::max(L.row[p.i[k]], L.row[p.j[k]]);
+    const int g = lo - first_layer_row_;
+    if (hi == lo + 1 && g >= 0 && g < layer_row_count_ - 1) gap_pairs_[g].push_back(std::uint32_t(k));
+  }
 }
 
 double ShearProtocol::shear_stress(const Simulation& sim) const {
@@ -204,17 +212,11 @@ void ShearProtocol::start_shear(Simulation& sim) {
 }
 
 bool ShearProtocol::layer_fractured(const Simulation& sim) const {
-  const auto& p = sim.pairs();
-  const auto& L = sim.lattice();
-  for (int r = first_layer_row_; r < first_layer_row_ + layer_row_count_ - 1; ++r) {
-    std::size_t all = 0, broken = 0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      const int ri = L.row[p.i[k]], rj = L.row[p.j[k]];
-      if (std::min(ri, rj) != r || std::max(ri, rj) != r + 1) continue;
-      ++all;
-      broken += p.linked[k] ? 0 : 1;
-    }
-    if (all > 0 && double(broken) >= kBandBroken * double(all)) return true;
+  const auto& linked = sim.pairs().linked;
+  for (const auto& gap : gap_pairs_) {
+    std::size_t broken = 0;
+    for (const auto k : gap) broken += linked[k] ? 0 : 1;
+    if (!gap.empty() && double(broken) >= kBandBroken * double(gap.size())) return true;
   }
   return false;
 }
