@@ -1,12 +1,15 @@
 // Pore fluid: set-up of the fluid columns and boundaries, and the filtration stage (model.md
 // 6.3-6.6): mass transfer between neighbours and to drained faces, explicit with sub-steps or
-// implicit (backward Euler, Eigen's conjugate gradients). Mass moves only pairwise or across a
-// drained face, so a closed sample conserves it to rounding.
+// implicit (backward Euler, Eigen's conjugate gradients preconditioned by a reused sparse
+// Cholesky factorization). Mass moves only pairwise or across a drained face, so a closed sample
+// conserves it to rounding.
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -14,12 +17,57 @@
 
 namespace hca {
 
+namespace {
+
+// Preconditioner for the backward-Euler filtration matrix A = S + dt rho L (storage plus the
+// conductance Laplacian): the exact inverse of a nearby matrix A0, as a sparse Cholesky
+// factorization A0 = L L^T kept across steps. The pattern of A never changes; its values drift
+// slowly with the densities and storages (and jump where pores close). A0 is refactorized when
+// some entry of A has moved by more than kRefactorDrift relative to A0; in between, CG on
+// A0^-1 A converges in a few iterations. The solution is CG's, to the same tolerance as before:
+// the preconditioner changes the work, not the answer.
+struct ReusedCholesky {
+  static constexpr double kRefactorDrift = 0.05;
+  using Matrix = Eigen::SparseMatrix<double>;
+  Eigen::SimplicialLLT<Matrix, Eigen::Lower, Eigen::AMDOrdering<int>> llt;
+  Eigen::VectorXd reference;  // A0's values, in A's compressed storage order
+  bool analyzed = false;
+  std::int64_t factorizations = 0;
+
+  ReusedCholesky() = default;
+  template <class M> ReusedCholesky& analyzePattern(const M&) { return *this; }
+  template <class M> ReusedCholesky& factorize(const M& A) { return compute(A); }
+  template <class M> ReusedCholesky& compute(const M& A) {
+    const auto values = Eigen::Map<const Eigen::VectorXd>(A.valuePtr(), A.nonZeros());
+    bool fresh = analyzed && reference.size() == values.size();
+    if (fresh)
+      for (Eigen::Index k = 0; k < values.size() && fresh; ++k)
+        fresh = std::abs(values[k] - reference[k]) <= kRefactorDrift * std::abs(reference[k]);
+    if (fresh) return *this;
+    if (!analyzed) {
+      llt.analyzePattern(A);
+      analyzed = true;
+    }
+    llt.factorize(A);
+    reference = values;
+    ++factorizations;
+    return *this;
+  }
+  template <class Rhs> Eigen::VectorXd solve(const Rhs& b) const { return llt.solve(b); }
+  Eigen::ComputationInfo info() const { return llt.info(); }
+};
+
+}  // namespace
+
 struct Simulation::ImplicitFiltration {
   Eigen::SparseMatrix<double> A;
   std::vector<double*> diag;           // A(i, i)
   std::vector<double*> off_ij, off_ji; // A(i, j), A(j, i) per pair
   Eigen::VectorXd rhs, x;
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, ReusedCholesky> cg;
+  // SimOptions::reuse_factorization = false (benchmarks): Eigen's default, a Jacobi preconditioner
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg_jacobi;
+  bool reuse = true;
 };
 
 law::PoreFluidElement Simulation::pore_fluid_law(const Material& m) const {
@@ -137,6 +185,26 @@ void Simulation::setup_fluid() {
   }
   if (!stages_.filtration) return;
 
+  // Regime shortcut (docs/model.md): filtration much faster than loading is the drained limit.
+  filtration_time_s_ = filtration_time_s();
+  loading_time_s_ = materials_[0].compressive_strength_Pa / materials_[0].young_modulus_Pa /
+                    scene_.loading.strain_rate_1_s;
+  if (f.drained_limit_ratio > 0) {
+    if (scene_.loading.mode != LoadingMode::velocity)
+      throw InputError(SourceLoc{scene_.file, 0, 0}, "fluid.drained_limit_ratio",
+                       fmt::format("{}", f.drained_limit_ratio),
+                       "compares filtration with the loading time of a strain-rate-driven test",
+                       "loading.mode = \"velocity\", or fluid.drained_limit_ratio = 0");
+    if (filtration_time_ratio() < f.drained_limit_ratio) {
+      std::vector<std::uint32_t> all(N);
+      for (std::size_t i = 0; i < N; ++i) all[i] = std::uint32_t(i);
+      hold_pressure(all, f.boundary_pressure_Pa);
+      stages_.filtration = false;
+      stages_.drained_limit = true;
+      return;
+    }
+  }
+
   // explicit stability bound (model.md 6.6, Gershgorin): dt <= storage / (rho sum of conductances)
   conductance_sum_ = e_.boundary_conductance;
   for (std::size_t q = 0; q < P; ++q) {
@@ -184,9 +252,51 @@ void Simulation::setup_implicit() {
   }
   im.rhs.resize(int(N));
   im.x.resize(int(N));
+  im.reuse = options_.reuse_factorization;
   im.cg.setTolerance(1e-10);
   im.cg.setMaxIterations(2000);
+  im.cg_jacobi.setTolerance(1e-10);
+  im.cg_jacobi.setMaxIterations(2000);
 }
+
+// Longest drainage path: graph distance (pair hops through permeable pairs) from an element to
+// the nearest element that exchanges with a reservoir, plus half a spacing to the face; the time
+// is l^2 / D with D = k / (eta S), S = storage / (rho V) per element, its slowest element.
+double Simulation::filtration_time_s() const {
+  const std::size_t N = e_.size(), P = p_.size();
+  std::vector<std::vector<std::uint32_t>> next(N);
+  for (std::size_t q = 0; q < P; ++q)
+    if (p_.conductance[q] > 0) {
+      next[p_.i[q]].push_back(p_.j[q]);
+      next[p_.j[q]].push_back(p_.i[q]);
+    }
+  std::vector<int> hops(N, -1);
+  std::vector<std::uint32_t> queue;
+  for (std::size_t i = 0; i < N; ++i)
+    if (e_.reservoir[i] || e_.boundary_conductance[i] > 0) {
+      hops[i] = 0;
+      queue.push_back(std::uint32_t(i));
+    }
+  for (std::size_t h = 0; h < queue.size(); ++h)
+    for (const auto j : next[queue[h]])
+      if (hops[j] < 0) {
+        hops[j] = hops[queue[h]] + 1;
+        queue.push_back(j);
+      }
+  double slowest = 0;  // l^2 eta S / k
+  const double eta = scene_.fluid->viscosity_Pa_s;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (e_.permeability[i] <= 0) continue;
+    if (hops[i] < 0) return std::numeric_limits<double>::infinity();  // no path to a drained face
+    const double l = (hops[i] + 0.5) * lattice_.d;
+    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    const double S = e_.storage[i] / (rho * e_.volume[i]);
+    slowest = std::max(slowest, l * l * eta * S / e_.permeability[i]);
+  }
+  return slowest;
+}
+
+double Simulation::filtration_time_ratio() const { return filtration_time_s_ / loading_time_s_; }
 
 double Simulation::explicit_bound() const {
   double bound = 1e300;
@@ -295,10 +405,18 @@ void Simulation::filtration_implicit() {
   }
   // solve for the change dP = P' - P (the tolerance then refers to the change, not to P)
   im.rhs -= im.A * im.x;
-  im.cg.compute(im.A);
-  im.x += im.cg.solve(im.rhs);
-  fluid_.implicit_iterations += im.cg.iterations();
-  if (im.cg.info() != Eigen::Success || !std::isfinite(im.cg.error())) ++fluid_.implicit_unconverged_steps;
+  auto solve = [&](auto& cg) {
+    cg.compute(im.A);
+    im.x += cg.solve(im.rhs);
+    fluid_.implicit_iterations += cg.iterations();
+    if (cg.info() != Eigen::Success || !std::isfinite(cg.error())) ++fluid_.implicit_unconverged_steps;
+  };
+  if (im.reuse) {
+    solve(im.cg);
+    fluid_.implicit_factorizations = im.cg.preconditioner().factorizations;
+  } else {
+    solve(im.cg_jacobi);
+  }
   double inflow = 0;
   for (std::size_t q = 0; q < P; ++q) {
     const auto i = p_.i[q], j = p_.j[q];

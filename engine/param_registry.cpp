@@ -125,6 +125,11 @@ std::vector<ParamSpec> build() {
                    "filtration time stepping: explicit sub-steps, backward Euler, or the cheaper"));
   v.push_back(real("fluid.substep_safety", "-", 0.0, 1.0, true,
                    "explicit filtration sub-step as a fraction of its stability bound"));
+  v.push_back(real("fluid.drained_limit_ratio", "-", 0.0, 0.005, false,
+                   "take the drained limit (every pore pressure held at the boundary pressure, "
+                   "no filtration stage) when t_filtration / t_loading is below this "
+                   "(0: never; docs/model.md \"Regime shortcut\")"));
+  v.back().identity_neutral = "0.0";
   v.push_back(text("fluid.skeleton", {"deformable", "rigid"},
                    "rigid: mechanics off, pore volumes fixed (pressure diffusion only)"));
 
@@ -144,6 +149,11 @@ std::vector<ParamSpec> build() {
                      "smooth (sinusoidal) velocity ramp; default 5 transit times H/c_P"));
 
   v.push_back(real("numerics.dt_safety", "-", 0.0, 0.5, true, "dt = dt_safety * d / c_P"));
+  v.push_back(nonneg("numerics.inertia_strain_rate", "1/s",
+                     "mass scaling: the skeleton takes the inertia of a test at this strain rate "
+                     "when the nominal rate is slower (density x (rate/strain_rate)^2; the fluid "
+                     "keeps real time; 0: physical inertia)"));
+  v.back().identity_neutral = "0.0";
   v.push_back(text("numerics.damping", {"pair_viscous", "local", "none"}, "damping law"));
   v.push_back(real("numerics.damping_ratio", "-", 0.0, 1.0, false,
                    "pair_viscous: fraction of critical; local: Cundall coefficient"));

@@ -246,6 +246,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     res.outcomes["first_desaturation_y_m"] =
         fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_y_m) : nlohmann::json(nullptr);
     res.outcomes["implicit_filtration_iterations"] = fl.implicit_iterations;
+    res.outcomes["implicit_filtration_factorizations"] = fl.implicit_factorizations;
     res.outcomes["filtration_max_substeps"] = fl.max_substeps;
     res.outcomes["filtration_implicit_fallback_steps"] = fl.implicit_fallback_steps;
     // events that must not pass unnoticed: counted and reported with the outcomes

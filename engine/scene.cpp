@@ -57,6 +57,12 @@ Material read_material_table(SceneReader& g, const std::string& table, const Mat
   return read_material(g, table, defaults);
 }
 
+double mass_scale(double inertia_strain_rate_1_s, double strain_rate_1_s) {
+  if (!(inertia_strain_rate_1_s > strain_rate_1_s)) return 1.0;
+  const double r = inertia_strain_rate_1_s / strain_rate_1_s;
+  return r * r;
+}
+
 double stable_dt_safety(double zeta) {
   return 0.4 * (std::sqrt(1 + 9 * zeta * zeta) - 3 * zeta);
 }
@@ -134,6 +140,7 @@ Scene resolve_scene(const ParamSet& given) {
     f.top = face("fluid.boundary_top", "impermeable");
     f.filtration = g.text("fluid.filtration", "auto");
     f.substep_safety = g.real("fluid.substep_safety", 0.5);
+    f.drained_limit_ratio = g.real("fluid.drained_limit_ratio", 0.0);
     const Material& m = s.solid;
     const double beta_eff = s.plane == Plane::strain ? 1.0 : m.beta_plane_stress;
     f.feedback_gain =
@@ -156,7 +163,32 @@ Scene resolve_scene(const ParamSet& given) {
     s.fluid = f;
   }
 
+  // read before the protocol's keys: its default ramp follows the scaled wave speed
+  s.numerics.inertia_strain_rate_1_s = g.real("numerics.inertia_strain_rate", 0.0);
   spec.resolve(g, s);  // the protocol's own keys (loading.*, its materials, ...)
+  s.numerics.mass_scale = mass_scale(s.numerics.inertia_strain_rate_1_s, s.loading.strain_rate_1_s);
+  if (s.numerics.inertia_strain_rate_1_s > 0) {
+    const auto where = g.where("numerics.inertia_strain_rate");
+    const std::string value = fmt::format("{}", s.numerics.inertia_strain_rate_1_s);
+    if (s.loading.mode != LoadingMode::velocity)
+      throw InputError(where, "numerics.inertia_strain_rate", value,
+                       "scales the inertia to a strain rate, and this test is stress- or force-driven",
+                       "loading.mode = \"velocity\", or remove the key");
+    // the inertia number of the scaled run: its wave transit over its loading time
+    const double cp = p_wave_speed(s.solid, s.plane);
+    const double eps_ref = s.solid.compressive_strength_Pa / s.solid.young_modulus_Pa;
+    const double rate = std::max(s.loading.strain_rate_1_s, s.numerics.inertia_strain_rate_1_s);
+    const double inertia_number = rate * s.height_m / (cp * eps_ref);
+    if (s.numerics.mass_scale > 1 && inertia_number > kMaxScaledInertiaNumber)
+      throw InputError(where, "numerics.inertia_strain_rate", value,
+                       fmt::format("gives the skeleton the inertia of a test at {} 1/s: inertia "
+                                   "number eps_dot H E / (c_P sigma_c) = {:.3g}, beyond the {} "
+                                   "measured quasi-static",
+                                   rate, inertia_number, kMaxScaledInertiaNumber),
+                       fmt::format("an inertia rate up to {:.3g} 1/s for this sample",
+                                   s.numerics.inertia_strain_rate_1_s * kMaxScaledInertiaNumber /
+                                       inertia_number));
+  }
 
   s.numerics.dt_safety = g.real("numerics.dt_safety", 0.15);
   const std::string damping = g.text("numerics.damping", "pair_viscous");

@@ -41,6 +41,7 @@ struct FluidParams {
   FluidFace bottom = FluidFace::impermeable, top = FluidFace::impermeable;
   std::string filtration = "auto";      // auto | explicit | implicit (resolved at set-up)
   double substep_safety = 0.5;          // explicit sub-step = safety x stability bound
+  double drained_limit_ratio = 0;       // drained limit below this t_filtr / t_load (0: never)
   double feedback_gain = 0;             // g = K_fl a^2 beta_eff/(phi K) (rule "stress")
 };
 
@@ -62,6 +63,8 @@ struct Numerics {
   double dt_safety = 0.15;
   Damping damping = Damping::pair_viscous;
   double damping_ratio = 0.1;
+  double inertia_strain_rate_1_s = 0;  // 0: physical inertia
+  double mass_scale = 1;               // resolved: (inertia rate / strain rate)^2, at least 1
 };
 
 struct RunLimits {
@@ -105,6 +108,13 @@ std::string sha256_hex(const std::string& text);
 
 // P-wave speed of the plane closure (verification.md sec. 1) and the element-size based dt.
 double p_wave_speed(const Material& m, Plane plane);
+// Mass scaling (numerics.inertia_strain_rate, docs/model.md "Mass scaling"): the skeleton's density
+// times s = (r / eps_dot)^2 when the nominal rate eps_dot is below r, else 1. A run at eps_dot with
+// mass x s is the run at r in time stretched by sqrt(s) for the skeleton, with the fluid in real time.
+double mass_scale(double inertia_strain_rate_1_s, double strain_rate_1_s);
+// Largest validated inertia number eps_dot_eff H / (c_P sigma_c / E) of a mass-scaled run
+// (docs/model.md "Mass scaling": measured quasi-static up to it).
+inline constexpr double kMaxScaledInertiaNumber = 0.08;
 // The largest stable numerics.dt_safety for a pair damping ratio zeta (0: undamped or local).
 double stable_dt_safety(double zeta);
 

@@ -27,7 +27,9 @@ std::vector<std::string> StageList::names() const {
     if (fracture) s.push_back(fluid ? "fracture(effective)" : "fracture");
     s.push_back(pair_damping ? "pair_forces+pair_damping" : "pair_forces");
   }
-  if (filtration)
+  if (drained_limit)
+    s.push_back("drained_limit(no_filtration)");
+  else if (filtration)
     s.push_back(implicit_filtration
                     ? "filtration(implicit)"
                     : "filtration(explicit x" + std::to_string(filtration_substeps) + ")");
@@ -101,7 +103,9 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
     assert(e_.material[i] < materials_.size());
   }
   e_.mass.resize(N);
-  for (std::size_t i = 0; i < N; ++i) e_.mass[i] = materials_[e_.material[i]].density_kg_m3 * volume;
+  const double scale = scene_.numerics.mass_scale;  // 1 unless numerics.inertia_strain_rate
+  for (std::size_t i = 0; i < N; ++i)
+    e_.mass[i] = materials_[e_.material[i]].density_kg_m3 * scale * volume;
   e_.volume.assign(N, volume);
   e_.inertia.resize(N);
   for (std::size_t i = 0; i < N; ++i) e_.inertia[i] = e_.mass[i] * d_eq2 / 8;
@@ -193,6 +197,7 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
   // time step from the P-wave speed of the stiffest material
   c_p_ = 0;
   for (const auto& m : materials_) c_p_ = std::max(c_p_, hca::p_wave_speed(m, scene_.plane));
+  c_p_ /= std::sqrt(scale);  // the wave speed of the scaled inertia
   dt_ = scene_.numerics.dt_safety * d / c_p_;
 
   // the protocol's boundary groups, probe element and probe line
@@ -261,6 +266,7 @@ nlohmann::json Simulation::derived() const {
   j["dt_s"] = dt_;
   j["dt_rule"] = "numerics.dt_safety * d / c_P";
   j["p_wave_speed_m_s"] = c_p_;
+  if (scene_.numerics.inertia_strain_rate_1_s > 0) j["mass_scale"] = scene_.numerics.mass_scale;
   j["elements"] = e_.size();
   j["pairs"] = p_.size();
   j["stages"] = stages_.names();
@@ -293,8 +299,14 @@ nlohmann::json Simulation::derived() const {
   j["boundary_groups"] = gs;
   if (stages_.fluid) {
     j["fluid_feedback_gain"] = scene_.fluid->feedback_gain;
-    j["filtration"] = !stages_.filtration ? "none (undrained)"
+    j["filtration"] = stages_.drained_limit ? "none (drained limit)"
+                      : !stages_.filtration ? "none (undrained)"
                       : stages_.implicit_filtration ? "implicit" : "explicit";
+    if (filtration_time_s_ > 0) {
+      j["filtration_time_s"] = filtration_time_s_;
+      j["loading_time_s"] = loading_time_s_;
+      j["filtration_time_ratio"] = filtration_time_ratio();
+    }
     j["filtration_substeps"] = stages_.filtration_substeps;
     j["filtration_dt_bound_s"] = fluid_dt_bound_;
   }

@@ -41,6 +41,7 @@ struct StageList {
   bool fluid = false;         // a [fluid] table: pore pressure coupled to the stresses
   bool filtration = false;    // fluid and k > 0 (k = 0: undrained, no transfer stage)
   bool implicit_filtration = false;
+  bool drained_limit = false;  // fluid.drained_limit_ratio: every pressure held, no filtration
   bool uniform_pairs = false; // every pair has the same constants (one material, equal sizes):
                               // the pair loops read them once instead of per pair
   bool uniform_materials = false;  // one material: the element loops read its laws once
@@ -57,6 +58,7 @@ struct FluidLedger {
   double first_floor_time_s = -1;     // when and where the floor (P >= 0, pores >= 1e-3 V)
   double first_floor_x_m = 0, first_floor_y_m = 0;  // was first reached
   std::int64_t implicit_iterations = 0;
+  std::int64_t implicit_factorizations = 0;  // Cholesky factorizations of the implicit preconditioner
   std::int64_t max_substeps = 0;      // explicit filtration: most sub-steps one step needed
   std::int64_t implicit_fallback_steps = 0;  // steps that needed > 8x the set-up sub-steps
   std::int64_t implicit_unconverged_steps = 0;  // implicit solves that missed their tolerance
@@ -76,6 +78,7 @@ struct EnergyLedger {
 // Set-up choices that are not physics (tests use them to compare the two kernel paths).
 struct SimOptions {
   bool uniform_fast_path = true;  // false: per-element and per-pair constants even if uniform
+  bool reuse_factorization = true;  // false: the implicit filtration's CG with a Jacobi preconditioner
 };
 
 // The laws of one material, built once at set-up; element loops read them through the element's
@@ -196,6 +199,11 @@ class Simulation {
   FluidLedger fluid_;
   std::vector<std::uint32_t> boundary_elements_, reservoir_elements_;
   double fluid_dt_bound_ = 0;
+  // the run's own time scales (set-up): filtration over the longest drainage path, and loading to
+  // the solid's failure strain sigma_c / E at the nominal rate
+  double filtration_time_s_ = 0, loading_time_s_ = 0;
+  double filtration_time_s() const;
+  double filtration_time_ratio() const;
   std::vector<double> conductance_sum_;
   struct PairConstants {
     double stiffness, mb_i, mb_j, love_weight, area, damping;

@@ -67,7 +67,8 @@ void ShearProtocol::resolve(SceneReader& g, Scene& s) {
   s.loading.sign = +1;
   s.loading.bonded_platens = true;
   const double cp = p_wave_speed(s.solid, s.plane);
-  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
+  const double scale = mass_scale(s.numerics.inertia_strain_rate_1_s, s.loading.strain_rate_1_s);
+  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp * std::sqrt(scale));
 
   const double spacing = std::sqrt(3.0) / 2 * s.element_size_m;
   const int rows = odd_rows(s.height_m, s.element_size_m);
@@ -132,7 +133,7 @@ void ShearProtocol::setup(Simulation& sim) {
   bottom.y = AxisDrive::servo([sn, smooth](double t) { return sn * smooth(t); });
   top.x = bottom.x = AxisDrive::velocity([](double) { return 0.0; });
   top.servo_gain_m_s_N = bottom.servo_gain_m_s_N =
-      1 / (scene_.solid.density_kg_m3 * sim.p_wave_speed() * period_);
+      1 / (scene_.solid.density_kg_m3 * scene_.numerics.mass_scale * sim.p_wave_speed() * period_);
   top_ = sim.add_group(std::move(top));
   bottom_ = sim.add_group(std::move(bottom));
   next_check_s_ = ramp + transit_s_;

@@ -47,7 +47,8 @@ void UniaxialProtocol::resolve(SceneReader& g, Scene& s) {
   // them in x.
   s.loading.bonded_platens = g.text("loading.platen", "frictionless") == "bonded";
   const double cp = p_wave_speed(s.solid, s.plane);
-  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp);
+  const double scale = mass_scale(s.numerics.inertia_strain_rate_1_s, s.loading.strain_rate_1_s);
+  s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp * std::sqrt(scale));
 }
 
 std::unique_ptr<Protocol> UniaxialProtocol::make(const Scene& scene) {
@@ -94,7 +95,8 @@ void UniaxialProtocol::setup(Simulation& sim) {
       top.y = AxisDrive::servo([q, smooth](double t) { return q * smooth(t); });
       top.x = x_drive;
       top.servo_gain_m_s_N =
-          1 / (scene_.solid.density_kg_m3 * sim.p_wave_speed() * top.load_width_m);
+          1 / (scene_.solid.density_kg_m3 * scene_.numerics.mass_scale * sim.p_wave_speed() *
+               top.load_width_m);
       break;
   }
   bottom.y = AxisDrive::velocity([](double) { return 0.0; });

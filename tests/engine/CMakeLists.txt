@@ -2,7 +2,7 @@ add_executable(engine_tests
   test_params.cpp test_laws.cpp test_patch.cpp test_elastic.cpp test_wave.cpp
   test_strength.cpp test_plasticity.cpp test_conservation.cpp test_fluid.cpp test_collapse.cpp
   test_materials.cpp test_force_mode.cpp test_mandel_closed_form.cpp test_post_failure.cpp
-  test_shear.cpp)
+  test_shear.cpp test_levers.cpp)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(engine_tests PRIVATE hca_engine GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

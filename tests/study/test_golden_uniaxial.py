@@ -10,6 +10,9 @@ changed wet plastic results), and a run id hashes it; the study's rows are match
 
 Exempt, with the reason:
   * wall_s, element_steps_per_s: machine timing;
+  * implicit_filtration_iterations: solver work, not a result (the implicit filtration's CG is
+    preconditioned by a kept Cholesky factorization since the golden files were written: about
+    20x fewer iterations to the same tolerance);
   * c_solid_*, a_fluid_c_solid_*: their modulus convention is a choice, checked against
     engine/laws/c_solid.hpp in tests/fit (the engine's convention did not change, so they still
     agree; listed so that a deliberate change of convention moves only them);
@@ -30,7 +33,8 @@ HCA = os.environ.get("HCA_BIN", "hca")
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 GOLD = os.path.join(ROOT, "tests", "golden")
 REL = 1e-6
-EXEMPT = ("wall_s", "element_steps_per_s", "c_solid_", "a_fluid_c_solid_")
+EXEMPT = ("wall_s", "element_steps_per_s", "implicit_filtration_iterations", "c_solid_",
+          "a_fluid_c_solid_")
 RUNS = {
     "dry": ["scenes/uniaxial-dry.toml", "--set", "sample.element_size=0.0005"],
     "undrained_b01": ["scenes/uniaxial-wet.toml", "--set", "sample.element_size=0.0005",

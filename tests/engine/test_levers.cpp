@@ -1,0 +1,127 @@
+// The speed levers, each checked where it is used against the run it replaces, within the error
+// bound docs/benchmarks.md states for it: the reused factorization of the implicit filtration, the
+// drained-limit shortcut and mass scaling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/run.hpp"
+#include "scene_helpers.hpp"
+
+using namespace hca;
+
+namespace {
+
+// The wet base scene (parameters.md), W = 10 mm at W/d = 20, with extra settings.
+Scene wet(std::initializer_list<std::string> extra) {
+  ParamSet p;
+  p.file = "<test>";
+  p.mark_table("fluid");
+  for (const char* s : {"sample.width=0.01", "sample.element_size=0.0005", "loading.strain_rate=25"})
+    apply_override(p, s, "<test>");
+  for (const auto& s : extra) apply_override(p, s, "<test>");
+  return resolve_scene(p);
+}
+
+double outcome(const RunResult& r, const char* key) {
+  EXPECT_EQ(r.status, "ok") << r.message;
+  return r.outcomes[key].is_number() ? r.outcomes[key].get<double>() : NAN;
+}
+
+std::string set(const char* key, double v) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%s=%.17g", key, v);
+  return b;
+}
+
+}  // namespace
+
+// The implicit filtration preconditioned by a kept Cholesky factorization solves the same system
+// to the same tolerance as CG with a Jacobi preconditioner: the pressure fields agree to the
+// solver tolerance, with far fewer iterations and few factorizations (drained end, A = 6e4 Pa).
+TEST(Levers, ReusedFactorizationGivesTheJacobiAnswer) {
+  const Scene s = wet({"solid.permeability=1e-12", "fluid.filtration=implicit"});
+  SimOptions jacobi;
+  jacobi.reuse_factorization = false;
+  Simulation a(s), b(s, jacobi);
+  test::load_to(a, 1.5e-3);
+  test::load_to(b, 1.5e-3);
+  ASSERT_EQ(a.steps(), b.steps());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.elements().size(); ++i)
+    worst = std::max(worst, std::abs(a.elements().pore_pressure[i] - b.elements().pore_pressure[i]));
+  const double excess = b.elements().pore_pressure[b.centre_element()] - 0.1e6;
+  const auto& la = a.fluid_ledger();
+  const auto& lb = b.fluid_ledger();
+  std::printf("steps %lld: iterations %lld (reused) vs %lld (Jacobi), factorizations %lld; "
+              "largest pressure difference %.3g Pa (centre excess %.3g Pa)\n",
+              (long long)a.steps(), (long long)la.implicit_iterations,
+              (long long)lb.implicit_iterations, (long long)la.implicit_factorizations, worst, excess);
+  EXPECT_EQ(la.implicit_unconverged_steps, 0);
+  EXPECT_LT(worst, 1e-6 * std::abs(excess) + 1e-3);
+  EXPECT_LT(la.implicit_iterations * 5, lb.implicit_iterations);
+  EXPECT_LT(la.implicit_factorizations * 20, a.steps());
+}
+
+// The drained limit replaces filtration only below fluid.drained_limit_ratio, and there it moves
+// the strength and the first failure by less than the stated bound, 0.05% of sigma (0.5% of the
+// b = 0.1 transition), at the largest ratio allowed (0.005). Measured: the error grows about
+// linearly with the ratio, 4.4e-4 / 6.0e-4 (peak / first failure) at 0.0077 and 3.8e-3 / 4.0e-3 at
+// 0.045, which is why the key stops at 0.005.
+TEST(Levers, DrainedLimitWithinItsBound) {
+  const double k0 = 1e-12;
+  const double r0 = Simulation(wet({set("solid.permeability", k0)})).derived()["filtration_time_ratio"];
+  const double k = k0 * r0 / 0.0045;  // ratio 0.0045, just inside the largest allowed 0.005
+  const auto full = run_scene(wet({set("solid.permeability", k)}));
+  const Scene cut = wet({set("solid.permeability", k), "fluid.drained_limit_ratio=0.005"});
+  const auto names = Simulation(cut).stages().names();
+  ASSERT_EQ(names.back(), "drained_limit(no_filtration)");
+  const auto fast = run_scene(cut);
+  const double ds = outcome(fast, "strength_Pa") / outcome(full, "strength_Pa") - 1;
+  const double df = outcome(fast, "first_failure_stress_Pa") / outcome(full, "first_failure_stress_Pa") - 1;
+  std::printf("ratio 0.0045 (k = %.3g m^2): drained limit vs filtration: strength %+.2e, first "
+              "failure %+.2e\n", k, ds, df);
+  EXPECT_LT(std::abs(ds), 5e-4);
+  EXPECT_LT(std::abs(df), 5e-4);
+  // above the threshold the filtration runs
+  const Scene slower = wet({set("solid.permeability", k0 * r0 / 0.006), "fluid.drained_limit_ratio=0.005"});
+  EXPECT_NE(Simulation(slower).stages().names().back(), "drained_limit(no_filtration)");
+}
+
+// Mass scaling: a run at 5 1/s with the inertia of 25 1/s is the 25 1/s run at the same A_fluid
+// in time stretched by 5 (similarity, to rounding), and it agrees with the physical 5 1/s run
+// within the bound that the quasi-static skeleton allows (the rate difference of physical runs).
+TEST(Levers, MassScalingIsTheFastRunInStretchedTime) {
+  const double k25 = 1e-14;  // A = 6.25e6 Pa at 25 1/s: the transition
+  const auto fast = run_scene(wet({set("solid.permeability", k25)}));
+  const Scene scaled_scene = wet({"loading.strain_rate=5", set("solid.permeability", k25 / 5),
+                                  "numerics.inertia_strain_rate=25"});
+  EXPECT_DOUBLE_EQ(scaled_scene.numerics.mass_scale, 25.0);
+  const auto scaled = run_scene(scaled_scene);
+  const auto physical = run_scene(wet({"loading.strain_rate=5", set("solid.permeability", k25 / 5)}));
+  auto rel = [&](const RunResult& x, const RunResult& y, const char* key) {
+    return outcome(x, key) / outcome(y, key) - 1;
+  };
+  std::printf("scaled 5 1/s vs 25 1/s: strength %+.2e, first failure %+.2e, steps %lld vs %lld\n",
+              rel(scaled, fast, "strength_Pa"), rel(scaled, fast, "first_failure_stress_Pa"),
+              (long long)scaled.outcomes["steps"].get<std::int64_t>(),
+              (long long)fast.outcomes["steps"].get<std::int64_t>());
+  std::printf("scaled vs physical 5 1/s: strength %+.2e, first failure %+.2e\n",
+              rel(scaled, physical, "strength_Pa"), rel(scaled, physical, "first_failure_stress_Pa"));
+  EXPECT_LT(std::abs(rel(scaled, fast, "strength_Pa")), 1e-6);
+  EXPECT_LT(std::abs(rel(scaled, fast, "first_failure_stress_Pa")), 1e-6);
+  EXPECT_LT(std::abs(rel(scaled, physical, "strength_Pa")), 3e-3);
+  EXPECT_LT(std::abs(rel(scaled, physical, "first_failure_stress_Pa")), 1e-3);
+}
+
+// The guard: an inertia rate that would make the skeleton dynamic is refused, naming the key.
+TEST(Levers, MassScalingRefusesADynamicInertia) {
+  try {
+    wet({"loading.strain_rate=5", "numerics.inertia_strain_rate=400"});
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("numerics.inertia_strain_rate"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(wet({"loading.strain_rate=5", "numerics.inertia_strain_rate=25"}));
+}
