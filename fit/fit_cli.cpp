@@ -131,7 +131,7 @@ void write_residuals(const std::string& path, const FitResult& r) {
 void add_common(CLI::App* s, Args& a, const CliHooks& h) {
     s->add_option("--data", a.data, "CSV table of runs (header line with column names)");
     if (h.load_study) s->add_option("study", a.study, "study file whose runs are read from the store");
-    s->add_option("--law", a.law, "law: logistic, dilatancy, shear or collapse")->required();
+    s->add_option("--law", a.law, "law: logistic, dilatancy, dilatancy_sum, shear or collapse")->required();
     s->add_option("--x", a.x, "x column (default: logistic a_fluid_Pa, dilatancy loading.normal_stress, shear "
                               "a_fluid_shear_Pa)");
     s->add_option("--y", a.y, "y column (default strength_Pa)");

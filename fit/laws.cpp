@@ -91,6 +91,20 @@ std::vector<ParamSpec> Dilatancy::specs(const std::vector<double>& x, const std:
             expo("q", -5.0, 5.0, 0.5)};
 }
 
+// tau_c = tau0 [1 + (sigma_N / sigma_n0)^q]  (sigma_N >= 0; the power of a negative base is NaN)
+double DilatancySum::eval(double x, const double* th) {
+    return th[0] * (1.0 + std::pow(x / th[1], th[2]));
+}
+
+std::vector<ParamSpec> DilatancySum::specs(const std::vector<double>& x, const std::vector<double>& y) {
+    const DataSummary d = summarize(x, y);
+    const double xs = std::max(std::abs(d.xmax), std::abs(d.xmin));
+    const double top = std::max(std::abs(d.ymax), std::abs(d.ymin));
+    return {level("tau0", 0.0, 10.0 * top, std::max(0.5 * d.y_lowx, 1e-3 * top)),
+            logp("sigma_n0", "Pa", 1e-4 * xs, 1e4 * xs, 0.5 * xs),
+            expo("q", 0.01, 5.0, 0.5)};
+}
+
 // tau_c = tau0 + tau1 / (1 + (c1 A')^(-p)) + tau2 exp(-c2 A')
 double Shear::eval(double x, const double* th) {
     const double sig = 1.0 / (1.0 + std::exp(-th[5] * std::log(th[3] * x)));
@@ -115,6 +129,9 @@ const std::vector<LawInfo>& laws() {
          "strength_Pa", "A_fluid [Pa]", "strength [Pa]", true, &Logistic::eval, &Logistic::specs},
         {"dilatancy", "tau_c = tau0 (1 + sigma_N/sigma_n0)^q   (eq. 14)", "loading.normal_stress", "strength_Pa",
          "normal stress sigma_N [Pa]", "shear strength tau_c [Pa]", false, &Dilatancy::eval, &Dilatancy::specs},
+        {"dilatancy_sum", "tau_c = tau0 [1 + (sigma_N/sigma_n0)^q]   (eq. 14, second reading)",
+         "loading.normal_stress", "strength_Pa", "normal stress sigma_N [Pa]", "shear strength tau_c [Pa]", false,
+         &DilatancySum::eval, &DilatancySum::specs},
         {"shear", "tau_c = tau0 + tau1/(1 + (c1 A')^(-p)) + tau2 exp(-c2 A')   (eq. 15)", "a_fluid_shear_Pa",
          "strength_Pa", "A'_fluid [Pa]", "shear strength tau_c [Pa]", true, &Shear::eval, &Shear::specs},
     };

@@ -23,6 +23,13 @@ struct Dilatancy {
     static std::vector<ParamSpec> specs(const std::vector<double>& x, const std::vector<double>& y);
 };
 
+/// eq. 14, the other reading of the garbled seed (model.md sec. 8):  tau_c = tau0 [1 + (sigma_N / sigma_n0)^q]
+/// (tau0 is the sigma_N -> 0 strength; the power of sigma_N alone instead of 1 + sigma_N / sigma_n0).
+struct DilatancySum {
+    static double eval(double x, const double* th);  // th = {tau0, sigma_n0, q}
+    static std::vector<ParamSpec> specs(const std::vector<double>& x, const std::vector<double>& y);
+};
+
 /// eq. 15:  tau_c = tau0 + tau1 / (1 + (c1 A')^(-p)) + tau2 exp(-c2 A')
 /// limits: A' -> inf gives tau0 + tau1, A' -> 0 gives tau0 + tau2. c1, c2 [1/Pa] in log10 space.
 struct Shear {
@@ -43,7 +50,7 @@ struct LawInfo {
     std::vector<ParamSpec> (*specs)(const std::vector<double>& x, const std::vector<double>& y);
 };
 
-/// The curve-fit laws (logistic, dilatancy, shear).
+/// The curve-fit laws (logistic, dilatancy, dilatancy_sum, shear).
 const std::vector<LawInfo>& laws();
 /// Every name accepted by fit: the laws plus "collapse".
 std::vector<std::string> known_law_names();

@@ -65,25 +65,30 @@ TEST(Levers, ReusedFactorizationGivesTheJacobiAnswer) {
 }
 
 // The drained limit replaces filtration only below fluid.drained_limit_ratio, and there it moves
-// the strength and the first failure by less than the stated bound, 0.05% of sigma (0.5% of the
-// b = 0.1 transition), at the largest ratio allowed (0.005). Measured: the error grows about
-// linearly with the ratio, 4.4e-4 / 6.0e-4 (peak / first failure) at 0.0077 and 3.8e-3 / 4.0e-3 at
-// 0.045, which is why the key stops at 0.005.
+// the strength and the first failure by less than the stated bound, 1% of the panel's transition
+// sigma_max - sigma_min (sigma_c = 70 MPa minus eq. 11: 7.2 MPa for b = 0.1, 37.4 MPa for b = 1),
+// at the largest ratio allowed (0.005). The error grows about as ratio x the transition: measured
+// at ratio 0.0045 (W/d = 20), b = 0.1: peak 1.1e-4 and first failure 4.2e-4 of sigma (0.1% and
+// 0.4% of the transition); b = 1 is printed below; at ratio 0.045 (b = 0.1) it was 3.8e-3 of
+// sigma (4%), which is why the key stops at 0.005.
 TEST(Levers, DrainedLimitWithinItsBound) {
   const double k0 = 1e-12;
   const double r0 = Simulation(wet({set("solid.permeability", k0)})).derived()["filtration_time_ratio"];
   const double k = k0 * r0 / 0.0045;  // ratio 0.0045, just inside the largest allowed 0.005
-  const auto full = run_scene(wet({set("solid.permeability", k)}));
-  const Scene cut = wet({set("solid.permeability", k), "fluid.drained_limit_ratio=0.005"});
-  const auto names = Simulation(cut).stages().names();
-  ASSERT_EQ(names.back(), "drained_limit(no_filtration)");
-  const auto fast = run_scene(cut);
-  const double ds = outcome(fast, "strength_Pa") / outcome(full, "strength_Pa") - 1;
-  const double df = outcome(fast, "first_failure_stress_Pa") / outcome(full, "first_failure_stress_Pa") - 1;
-  std::printf("ratio 0.0045 (k = %.3g m^2): drained limit vs filtration: strength %+.2e, first "
-              "failure %+.2e\n", k, ds, df);
-  EXPECT_LT(std::abs(ds), 5e-4);
-  EXPECT_LT(std::abs(df), 5e-4);
+  for (const auto& [b, transition] : {std::pair{0.1, 70e6 - 62.82e6}, std::pair{1.0, 70e6 - 32.65e6}}) {
+    const std::string bset = set("solid.pore_pressure_factor", b);
+    const auto full = run_scene(wet({set("solid.permeability", k), bset}));
+    const Scene cut = wet({set("solid.permeability", k), bset, "fluid.drained_limit_ratio=0.005"});
+    ASSERT_EQ(Simulation(cut).stages().names().back(), "drained_limit(no_filtration)");
+    const auto fast = run_scene(cut);
+    const double ds = (outcome(fast, "strength_Pa") - outcome(full, "strength_Pa")) / transition;
+    const double df = (outcome(fast, "first_failure_stress_Pa") -
+                       outcome(full, "first_failure_stress_Pa")) / transition;
+    std::printf("b = %g, ratio 0.0045 (k = %.3g m^2): drained limit vs filtration, as fractions of "
+                "the transition: peak %+.2e, first failure %+.2e\n", b, k, ds, df);
+    EXPECT_LT(std::abs(ds), 0.01) << "b = " << b;
+    EXPECT_LT(std::abs(df), 0.01) << "b = " << b;
+  }
   // above the threshold the filtration runs
   const Scene slower = wet({set("solid.permeability", k0 * r0 / 0.006), "fluid.drained_limit_ratio=0.005"});
   EXPECT_NE(Simulation(slower).stages().names().back(), "drained_limit(no_filtration)");
@@ -109,10 +114,13 @@ TEST(Levers, MassScalingIsTheFastRunInStretchedTime) {
               (long long)fast.outcomes["steps"].get<std::int64_t>());
   std::printf("scaled vs physical 5 1/s: strength %+.2e, first failure %+.2e\n",
               rel(scaled, physical, "strength_Pa"), rel(scaled, physical, "first_failure_stress_Pa"));
-  EXPECT_LT(std::abs(rel(scaled, fast, "strength_Pa")), 1e-6);
-  EXPECT_LT(std::abs(rel(scaled, fast, "first_failure_stress_Pa")), 1e-6);
-  EXPECT_LT(std::abs(rel(scaled, physical, "strength_Pa")), 3e-3);
-  EXPECT_LT(std::abs(rel(scaled, physical, "first_failure_stress_Pa")), 1e-3);
+  // measured 9e-16 and 3e-16 (the same steps, the same arithmetic up to the time scale)
+  EXPECT_LT(std::abs(rel(scaled, fast, "strength_Pa")), 1e-9);
+  EXPECT_LT(std::abs(rel(scaled, fast, "first_failure_stress_Pa")), 1e-9);
+  // measured: peak 1.77e-3 (1.6% of the b = 0.1 transition: the 25 1/s peak is not quite
+  // quasi-static), first failure 6.7e-5; bounds 2.5e-3 and 3e-4
+  EXPECT_LT(std::abs(rel(scaled, physical, "strength_Pa")), 2.5e-3);
+  EXPECT_LT(std::abs(rel(scaled, physical, "first_failure_stress_Pa")), 3e-4);
 }
 
 // The guard: an inertia rate that would make the skeleton dynamic is refused, naming the key.

@@ -73,6 +73,15 @@ TEST(Coverage, Dilatancy) {
     run_coverage(c, 2000);
 }
 
+TEST(Coverage, DilatancySum) {
+    // eq. 14's second reading over the same branch: tau0 = 8 MPa, sigma_n0 = 30 MPa, q = 0.55.
+    std::vector<double> x;
+    for (int i = 0; i < 30; ++i) x.push_back(5e6 + 95e6 * i / 29.0);
+    Case c{"dilatancy_sum", "loading.normal_stress", x,
+           {{"tau0", 8e6}, {"sigma_n0", 30e6}, {"q", 0.55}}, {8e6, 30e6, 0.55}, 0.2e6};
+    run_coverage(c, 2500);
+}
+
 TEST(Coverage, Shear) {
     // Fig. 5a-like: A' over 6 decades, exponential rise below ~1e7 Pa, sigmoid above ~1e9 Pa, valley tau0.
     Case c{"shear", "a_fluid_shear_Pa", logspace(5.0, 11.0, 60),

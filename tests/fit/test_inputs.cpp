@@ -44,7 +44,7 @@ std::string error_of(F&& f) {
 TEST(BadInput, UnknownLawListsKnown) {
     const std::string m = error_of([] { (void)fit_law("sigmoid", logistic_data(1)); });
     EXPECT_HAS(m, "unknown law 'sigmoid'");
-    EXPECT_HAS(m, "logistic, dilatancy, shear, collapse");
+    EXPECT_HAS(m, "logistic, dilatancy, dilatancy_sum, shear, collapse");
 }
 
 TEST(BadInput, MissingColumnNamedAndColumnsListed) {
@@ -245,7 +245,7 @@ TEST(Cli, FitWritesJsonAndBadLawExits2) {
         }
         const std::string err = testing::internal::GetCapturedStderr();
         EXPECT_EQ(code, 2);
-        EXPECT_HAS(err, "hca fit: error: unknown law 'nope'; known laws: logistic, dilatancy, shear, collapse");
+        EXPECT_HAS(err, "hca fit: error: unknown law 'nope'; known laws: logistic, dilatancy, dilatancy_sum, shear, collapse");
     }
 }
 
