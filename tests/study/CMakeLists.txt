@@ -20,3 +20,12 @@ if(HCA_STUDY_PYTHON)
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 600 LABELS study)
 endif()
+# The stability map's quick variant: every run ok within its balances, a named stop or a named
+# failure (docs/stability.md); ~20-40 s on 2 cores.
+if(HCA_STUDY_PYTHON)
+  add_test(NAME study_stability_map_quick
+           COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability_map.py)
+  set_tests_properties(study_stability_map_quick PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300 LABELS study)
+endif()

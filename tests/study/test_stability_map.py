@@ -1,0 +1,108 @@
+"""The stability map's quick variant (docs/stability.md): every run ends classified.
+
+Runs studies/stability-map-quick.toml (24 runs: 3 Latin-hypercube points over the map's ranges at
+W/d 8-12 and 10-100 1/s, x both scenes x both pore-volume rules x both closures) with
+`hca sweep --jobs 2` into a temporary store, then scripts/stability_map.py --check on it, and checks:
+
+  * every run of the design was run (distinct runs in the store = runs classified);
+  * every run is `ok` within its energy and fluid-mass balance bounds, a named stop
+    (max_strain, max_steps, max_time) or a named failure; none GARBAGE, UNFINISHED or UNKNOWN;
+  * the classifier itself tells a garbage `ok` from a good one: synthetic rows out of each bound,
+    with a NaN strength or with a counted event are not classified `ok`.
+
+Run by ctest (tests/study/CMakeLists.txt, label study) with HCA_BIN = the hca binary.
+"""
+import importlib.util
+import os
+import shutil
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+
+HCA = os.environ.get("HCA_BIN", "hca")
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+QUICK = os.path.join(ROOT, "studies", "stability-map-quick.toml")
+SCRIPT = os.path.join(ROOT, "scripts", "stability_map.py")
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok:   " if ok else "FAIL: ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def classifier():
+    spec = importlib.util.spec_from_file_location("stability_map", SCRIPT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def synthetic_rows(m):
+    good = {"status": "ok", "strength_Pa": "6.5e7", "strain_at_peak": "0.0046",
+            "energy_balance_error": "1e-4",
+            "fluid_mass_change_kg": "-1e-9", "fluid_mass_balance_error": "1e-14",
+            "filtration_unconverged_steps": "0", "pressure_no_root_element_steps": "0"}
+    check(m.classify(good)[0] == "ok", "a run within its bounds is ok")
+    cases = {
+        "energy balance out of bound": {"energy_balance_error": str(2 * m.ENERGY_BOUND)},
+        "negative energy balance out of bound": {"energy_balance_error": str(-2 * m.ENERGY_BOUND)},
+        "mass balance out of bound": {"fluid_mass_balance_error": str(2 * m.MASS_BOUND)},
+        "NaN strength": {"strength_Pa": "nan"},
+        "empty strength": {"strength_Pa": ""},
+        "a peak at zero strain": {"strain_at_peak": "0"},
+        "NaN energy balance": {"energy_balance_error": "nan"},
+        "empty mass balance in a fluid run": {"fluid_mass_balance_error": ""},
+        "an unconverged filtration step": {"filtration_unconverged_steps": "3"},
+        "an element without a pressure root": {"pressure_no_root_element_steps": "1"},
+    }
+    for what, change in cases.items():
+        row = dict(good, **change)
+        c = m.classify(row)[0]
+        check(c != "ok", f"{what}: classified {c}, not ok")
+    check(m.classify(dict(good, status="max_steps"))[0] == "stop:max_steps", "max_steps is a stop")
+    check(m.classify(dict(good, status="unstable"))[0] == "fail:unstable", "unstable is a failure")
+    check(m.classify(dict(good, status="running"))[0] == "UNFINISHED", "running is unfinished")
+
+
+def main():
+    m = classifier()
+    synthetic_rows(m)
+    tmp = tempfile.mkdtemp(prefix="hca-stability-")
+    try:
+        db = os.path.join(tmp, "quick.sqlite")
+        t0 = time.time()
+        p = subprocess.run([HCA, "sweep", QUICK, "--jobs", "2", "--db", db, "-q"],
+                           capture_output=True, text=True)
+        print(f"sweep: exit {p.returncode}, {time.time() - t0:.1f} s")
+        check(p.returncode == 0, "hca sweep of the quick map exits 0")
+        if p.returncode != 0:
+            print(p.stderr[-3000:])
+            return 1
+        with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
+            runs = con.execute("SELECT count(*) FROM runs").fetchone()[0]
+            statuses = dict(con.execute("SELECT status, count(*) FROM runs GROUP BY status"))
+        print(f"store: {runs} runs, by status {statuses}")
+        check(runs == 24, f"the design's 24 distinct runs are in the store ({runs})")
+        p = subprocess.run([sys.executable, SCRIPT, "--hca", HCA, "--db", db, "--check",
+                            "--table", os.path.join(tmp, "table.md"), QUICK],
+                           capture_output=True, text=True)
+        print(p.stdout)
+        print(p.stderr)
+        check(p.returncode == 0,
+              "every run is ok within its balances, a named stop or a named failure")
+        check(f"{runs} runs:" in p.stdout, "the classifier read every run")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
