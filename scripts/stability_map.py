@@ -141,6 +141,7 @@ def draw(rows, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     colours = {"ok": "tab:green", "stop:max_steps": "tab:blue", "stop:max_strain": "tab:cyan",
                "stop:max_time": "tab:purple", "GARBAGE": "black"}
     def colour(c):
@@ -157,36 +158,46 @@ def draw(rows, path):
         ("porosity phi0 (-)", lambda r: float(r["solid.porosity"]),
          "K_fl a^2 / (phi0 K) (-)", lambda r: float(r["gain"]), False, True),
     ]
-    fig, axes = plt.subplots(1, 3, figsize=(15, 5.2))
-    for ax, (xl, fx, yl, fy, xlog, ylog) in zip(axes, panels):
-        for c in sorted({r["class"] for r in rows}):
-            for scene, mk in markers.items():
-                sel = [r for r in rows if r["class"] == c and r["scene"] == scene]
-                if not sel:
-                    continue
-                ax.scatter([fx(r) for r in sel], [fy(r) for r in sel], c=colour(c), marker=mk,
-                           s=28, alpha=0.8, edgecolors="none", label=f"{c} ({scene})")
-        ax.set_xlabel(xl)
-        ax.set_ylabel(yl)
-        if xlog:
-            ax.set_xscale("log")
-        if ylog:
-            ax.set_yscale("log")
-        ax.grid(True, alpha=0.3)
-    handles, labels = axes[0].get_legend_handles_labels()
+    combos = [(rule, plane) for rule in ("stress", "biot") for plane in ("stress", "strain")]
+    fig, axes = plt.subplots(len(combos), 3, figsize=(15, 16), squeeze=False)
+    order = sorted({r["class"] for r in rows},
+                   key=lambda c: (c == "GARBAGE", c.startswith("fail:"), c == "ok", c))
     seen = {}
-    for h, l in zip(handles, labels):
-        seen.setdefault(l, h)
-    for ax in axes[1:]:
-        for h, l in zip(*ax.get_legend_handles_labels()):
-            seen.setdefault(l, h)
+    for row_axes, (rule, plane) in zip(axes, combos):
+        part = [r for r in rows
+                if r["fluid.pore_volume_rule"] == rule and r["scene.plane"] == plane]
+        for j, (ax, (xl, fx, yl, fy, xlog, ylog)) in enumerate(zip(row_axes, panels)):
+            for z, c in enumerate(order):
+                for scene, mk in markers.items():
+                    sel = [r for r in part if r["class"] == c and r["scene"] == scene]
+                    if not sel:
+                        continue
+                    h = ax.scatter([fx(r) for r in sel], [fy(r) for r in sel], c=colour(c),
+                                   marker=mk, s=40 if c in ("ok",) or c.startswith("stop:") else 70,
+                                   alpha=0.85, edgecolors="none", zorder=2 + z,
+                                   label=f"{c} ({scene})")
+                    seen.setdefault(f"{c} ({scene})", h)
+            ax.set_xlabel(xl)
+            ax.set_ylabel(yl)
+            if xlog:
+                ax.set_xscale("log")
+            if ylog:
+                ax.set_yscale("log")
+            ax.grid(True, alpha=0.3)
+            if j == 1:  # W/d: plain numbers on the log axis
+                ax.set_xticks([8, 10, 20, 40, 80])
+                ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+                ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            if j == 0:
+                ax.set_title(f"pore-volume rule {rule}, plane {plane} ({len(part)} runs)",
+                             loc="left", fontsize=10)
     fig.legend(list(seen.values()), list(seen.keys()), loc="lower center",
-               ncol=min(6, len(seen)), fontsize=9, frameon=False)
+               ncol=min(4, len(seen)), fontsize=10, frameon=False)
     counts = Counter(r["class"] for r in rows)
-    fig.suptitle(f"Stability map: {len(rows)} runs, classes by colour, scene by marker "
-                 f"(circle uniaxial, square shear): "
-                 + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())), fontsize=11)
-    fig.tight_layout(rect=(0, 0.1, 1, 0.95))
+    fig.suptitle(f"Stability map: {len(rows)} runs; class by colour, scene by marker "
+                 f"(circle uniaxial, square shear)\n"
+                 + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())), fontsize=12)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
     for ext in ("png", "svg"):
         fig.savefig(f"{path}.{ext}", dpi=110)
     plt.close(fig)
