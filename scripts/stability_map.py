@@ -30,10 +30,11 @@ import subprocess
 import sys
 from collections import Counter, defaultdict
 
-# Balance bounds (docs/stability.md, "Balance bounds"): the worst |error| of the runs that ended
-# ok in the full map and the quick variant, with a margin; see the measured values there.
-ENERGY_BOUND = 0.05
-MASS_BOUND = 1e-6
+# Balance bounds (docs/stability.md, sec. 2): the worst |error| of the runs that ended ok, with a
+# margin. Measured in the full map and the quick variant: energy <= 1.9e-3 (shear; uniaxial
+# 4.7e-4), so 1e-2 (5x); fluid mass <= 5e-14 (round-off of the pairwise transfer), so 1e-12 (20x).
+ENERGY_BOUND = 1e-2
+MASS_BOUND = 1e-12
 
 EVENT_COLUMNS = ("filtration_unconverged_steps", "pressure_no_root_element_steps")
 STOPS = ("max_strain", "max_steps", "max_time")
@@ -127,7 +128,7 @@ def region_table(rows):
                                              (0.2, 1, "0.2 - 0.2975")]),
         ("fluid.substep_safety", "substep_safety", [(0, 0.5, "0.02 - 0.5"), (0.5, 2, "0.5 - 1")]),
         ("solid.porosity", "phi0", [(0, 0.1, "0.02 - 0.1"), (0.1, 1, "0.1 - 0.4")]),
-        ("solid.pore_pressure_factor", "b", [(0, 0.5, "0 - 0.5"), (0.5, 2, "0.5 - 1")]),
+        ("b", "b", [(0, 0.5, "0 - 0.5"), (0.5, 2, "0.5 - 1")]),
     ]
     for key, name, ranges in bins:
         for lo, hi, label in ranges:
@@ -228,6 +229,8 @@ def main():
         for r in part:
             r["study"] = study
             r["scene"] = scene_of(r, study)
+            # b: the sample's (uniaxial) or the layer's (shear study)
+            r["b"] = r.get("solid.pore_pressure_factor") or r.get("interface.pore_pressure_factor", "")
             r["class"], r["reason"] = classify(r)
             phi = float(r["solid.porosity"])
             kfl = float(r["fluid.bulk_modulus"]) if r.get("fluid.bulk_modulus") else float(r["k_fl"])
