@@ -2,7 +2,8 @@
 
 Runs studies/stability-map-quick.toml (24 runs: 3 Latin-hypercube points over the map's ranges at
 W/d 8-12 and 10-100 1/s, x both scenes x both pore-volume rules x both closures) with
-`hca sweep --jobs 2` into a temporary store, then scripts/stability_map.py --check on it, and checks:
+`hca sweep --jobs 2` into a temporary store, classifies every run with scripts/stability_map.py
+(its classify() on the store's `hca export`), and checks:
 
   * every run of the design was run (distinct runs in the store = runs classified);
   * every run is `ok` within its energy and fluid-mass balance bounds, a named stop
