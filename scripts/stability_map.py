@@ -239,15 +239,16 @@ def main():
         rows += part
     counts = Counter(r["class"] for r in rows)
     print(f"{len(rows)} runs: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
-    worst = defaultdict(float)
-    for r in rows:
-        if r["status"] == "ok":
+    for label, pick in (("class ok", lambda r: r["class"] == "ok"),
+                        ("status ok (any class)", lambda r: r["status"] == "ok"),
+                        ("every finished run", lambda r: r["status"] in ("ok",) + STOPS)):
+        worst = defaultdict(float)
+        for r in filter(pick, rows):
             for key in ("energy_balance_error", "fluid_mass_balance_error"):
                 v = number(r, key)
                 if v is not None and math.isfinite(v):
                     worst[key] = max(worst[key], abs(v))
-    for key, v in sorted(worst.items()):
-        print(f"worst |{key}| of the ok runs: {v:.3g}")
+        print(f"worst of {label}: " + ", ".join(f"|{k}| {v:.3g}" for k, v in sorted(worst.items())))
     bad = [r for r in rows if r["class"] in ("GARBAGE", "UNFINISHED", "UNKNOWN")]
     for r in rows:
         if r["class"] != "ok" and not r["class"].startswith("stop:"):
