@@ -252,6 +252,17 @@ RunResult run_scene(const Scene& scene, const RunOptions& opt) {
     // events that must not pass unnoticed: counted and reported with the outcomes
     res.outcomes["filtration_unconverged_steps"] = fl.implicit_unconverged_steps;
     res.outcomes["pressure_no_root_element_steps"] = fl.pressure_no_root;
+    // an "ok" must be a trustworthy result: a run whose pore pressures were not solved ends as a
+    // named failure (fits select status ok), its numbers kept for inspection
+    if (status == "ok" && (fl.implicit_unconverged_steps > 0 || fl.pressure_no_root > 0)) {
+      status = res.status = "fluid_unconverged";
+      message = res.message = fmt::format(
+          "{} implicit filtration solves missed their tolerance and {} element pressure updates "
+          "had no root: the pore pressures are not trustworthy",
+          fl.implicit_unconverged_steps, fl.pressure_no_root);
+      res.outcomes["status"] = status;
+      res.outcomes["stop_reason"] = message;
+    }
   }
   res.summary = {{"run_id", run_id(scene)},
                  {"scene", scene.resolved},

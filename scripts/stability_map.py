@@ -38,7 +38,7 @@ MASS_BOUND = 1e-12
 
 EVENT_COLUMNS = ("filtration_unconverged_steps", "pressure_no_root_element_steps")
 STOPS = ("max_strain", "max_steps", "max_time")
-FAILURES = ("unstable", "timeout", "error")
+FAILURES = ("unstable", "timeout", "error", "fluid_unconverged", "stage1_failure")
 
 
 def number(row, key):

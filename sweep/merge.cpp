@@ -108,7 +108,8 @@ namespace {
 void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs) {
   const std::string rank =
       "CASE {0}.status WHEN 'ok' THEN 3 WHEN 'max_strain' THEN 3 WHEN 'max_steps' THEN 3 WHEN 'max_time' THEN 3 "
-      "WHEN 'timeout' THEN 2 WHEN 'unstable' THEN 2 WHEN 'error' THEN 2 WHEN 'running' THEN 1 ELSE 0 END";
+      "WHEN 'timeout' THEN 2 WHEN 'unstable' THEN 2 WHEN 'error' THEN 2 WHEN 'fluid_unconverged' THEN 2 "
+      "WHEN 'stage1_failure' THEN 2 WHEN 'running' THEN 1 ELSE 0 END";
   for (const auto& in : inputs) {
     Stmt att(dst.db(), "ATTACH DATABASE ?1 AS src");
     att.bind(1, in);

@@ -31,7 +31,11 @@ struct TaskResult {
 inline bool is_finished(const std::string& s) {
   return s == "ok" || s == "max_strain" || s == "max_steps" || s == "max_time";
 }
-inline bool is_failed(const std::string& s) { return s == "timeout" || s == "unstable" || s == "error"; }
+// Named failures: the run ended, but its numbers are no result (fits select status ok).
+inline bool is_failed(const std::string& s) {
+  return s == "timeout" || s == "unstable" || s == "error" || s == "fluid_unconverged" ||
+         s == "stage1_failure";
+}
 
 nlohmann::json to_json(const TaskResult& r);
 TaskResult result_from_json(const nlohmann::json& j);

@@ -195,6 +195,8 @@ void ShearProtocol::start_shear(Simulation& sim) {
   stage1_["stage1_settled"] = (t - ramp) / transit_s_ < kSettleMaxTransits;
   stage1_["normal_stress_start_shear_Pa"] = normal_stress(sim);
   stage1_["stage1_kinetic_energy_J"] = sim.kinetic_energy();
+  stage1_broken_ = std::int64_t(sim.broken_pairs());
+  stage1_["stage1_broken_pairs"] = stage1_broken_;
   auto& g = sim.groups();
   const double V = scene_.loading.strain_rate_1_s * L_, t2 = t;
   const SmoothRamp smooth{t2, ramp};
@@ -275,6 +277,12 @@ std::int64_t ShearProtocol::steps_guess(const Simulation& sim) const {
 StopDecision ShearProtocol::stop(const Simulation&, const Reading& now, const RunProgress& pr) const {
   if (stage_ < 2) return {};
   const auto& lim = scene_.limits;
+  // a sample damaged before it is sheared has no shear strength to give (docs/model.md): e.g. an
+  // undrained layer whose stage-1 pore pressure takes it past its Drucker-Prager strength
+  if (stage1_broken_ > 0)
+    return {true, "stage1_failure",
+            fmt::format("{} pairs broke while the normal stress was applied (stage 1), before any "
+                        "shear: no shear strength", stage1_broken_)};
   if (fractured_)
     return {true, "ok",
             fmt::format("the layer fractured: {:.0f}% of the pairs across one of its row gaps broke",

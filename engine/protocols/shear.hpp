@@ -76,6 +76,7 @@ class ShearProtocol : public Protocol {
   double next_check_s_ = 0, stage2_start_s_ = 0, offset_x_ = 0;
   std::int64_t check_every_ = 50;
   bool fractured_ = false;
+  std::int64_t stage1_broken_ = 0;  // pairs broken while the normal stress was applied
   std::vector<std::vector<std::uint32_t>> gap_pairs_;  // pairs across each internal layer row gap
   nlohmann::json stage1_ = nlohmann::json::object();  // the state at the end of stage 1
   double peak_tau_ = 0, normal_at_peak_ = 0;

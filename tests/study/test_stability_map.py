@@ -8,13 +8,10 @@ W/d 8-12 and 10-100 1/s, x both scenes x both pore-volume rules x both closures)
   * every run of the design was run (distinct runs in the store = runs classified);
   * every run is `ok` within its energy and fluid-mass balance bounds, a named stop
     (max_strain, max_steps, max_time) or a named failure; none GARBAGE, UNFINISHED or UNKNOWN;
-  * finding F1 of docs/stability.md (open, reported for the engine): a shear run whose layer breaks
-    while it is pressed in stage 1 ends `ok` with a "strength" at zero shear strain. The quick
-    design holds one such run (shear, plane stress, "stress" rule, layer b = 1: the undrained
-    stage-1 pressure 37 MPa takes the layer past its Drucker-Prager strength). It is classified
-    GARBAGE; the test accepts GARBAGE only for runs matching F1 (shear, peak at strain 0, first
-    broken pair at strain 0) and fails when no run matches F1 any more (the fix has landed: drop
-    the exception and expect the run's new named status);
+  * findings F1 and F2 of docs/stability.md (fixed): the shear run whose layer breaks while it is
+    pressed in stage 1 (shear, plane stress, "stress" rule, layer b = 1) ends with the named
+    failure `stage1_failure`, and its plane-strain twin, whose pressure updates lose their root,
+    with `fluid_unconverged`: the quick design holds one of each;
   * the classifier itself tells a garbage `ok` from a good one: synthetic rows out of each bound,
     with a NaN strength or with a counted event are not classified `ok`.
 
@@ -105,20 +102,18 @@ def main():
         check(f"{runs} runs:" in p.stdout, "the classifier read every run")
         rows = m.export_rows(HCA, QUICK, db)[1]
         check(len(rows) == runs, f"the export holds every run ({len(rows)})")
-        known = 0
+        named = {"stage1_failure": 0, "fluid_unconverged": 0}
         for r in rows:
             c, why = m.classify(r)
-            f1 = (r["scene.kind"] == "shear" and c == "GARBAGE" and float(r["strain_at_peak"]) == 0
-                  and float(r["first_failure_strain"]) == 0)
-            known += f1
-            if f1:
-                print(f"known finding F1 (docs/stability.md): point {r['point']} run {r['run_id']}: {why}")
-                continue
+            if c.startswith("fail:") and c[5:] in named:
+                named[c[5:]] += 1
+                print(f"finding {'F1' if c[5:] == 'stage1_failure' else 'F2'} (docs/stability.md): "
+                      f"point {r['point']} run {r['run_id']}: {c} {why}")
             check(c == "ok" or c.startswith("stop:") or c.startswith("fail:"),
                   f"point {r['point']} run {r['run_id']} ({r['scene.kind']}, {r['scene.plane']}, "
                   f"{r['fluid.pore_volume_rule']}) is {c} {why}".rstrip())
-        check(known == 1, f"finding F1 still shows in exactly one run ({known}); when it is fixed, "
-              "remove the exception")
+        check(named == {"stage1_failure": 1, "fluid_unconverged": 1},
+              f"one run of each fixed finding ends with its named failure ({named})")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     if failures:
