@@ -13,6 +13,11 @@ if(HCA_BUILD_SWEEP AND HCA_BUILD_FIT)
   # `hca fit STUDY.toml` / `hca plot STUDY.toml`: the fitter reads the study's results store.
   target_sources(hca PRIVATE study_table.cpp)
   target_compile_definitions(hca PRIVATE HCA_HAVE_STUDY_FIT)
+  # `hca calibrate CALIB.toml`: scene keys fitted to a measured table through a study store (calib/).
+  target_sources(hca PRIVATE calibrate_command.cpp ../calib/calibration.cpp ../calib/engine_runs.cpp
+                             ../calib/optimize.cpp ../calib/report.cpp)
+  target_link_libraries(hca PRIVATE Eigen3::Eigen)
+  target_compile_definitions(hca PRIVATE HCA_HAVE_CALIBRATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set(HCA_BUILD_STUDY ON PARENT_SCOPE)  # tests/study/ (end-to-end study -> store -> fit) needs both
 else()
   set(HCA_BUILD_STUDY OFF PARENT_SCOPE)

@@ -6,4 +6,5 @@
 namespace hca::cli {
 void add_run_command(CLI::App& app);
 void add_params_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);  // calib/: only with sweep/ and fit/ (HCA_HAVE_CALIBRATE)
 }  // namespace hca::cli

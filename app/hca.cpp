@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
 #elif defined(HCA_HAVE_FIT)
   hca::fit::add_cli(app);
 #endif
+#ifdef HCA_HAVE_CALIBRATE
+  hca::cli::add_calibrate_command(app);
+#endif
   if (argc <= 1) {  // bare `hca`: what it can do
     std::cout << app.help();
     return 0;

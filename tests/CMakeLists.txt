@@ -5,3 +5,6 @@ foreach(area engine fit sweep study)  # study: needs fit and sweep (HCA_BUILD_ST
     add_subdirectory(${area})
   endif()
 endforeach()
+if(HCA_BUILD_STUDY)  # `hca calibrate` is built with sweep/ and fit/ together (app/CMakeLists.txt)
+  add_subdirectory(calibrate)
+endif()
