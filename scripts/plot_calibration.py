@@ -60,7 +60,7 @@ def main(argv):
     xs = [xval(row) for row in rows]
     logx = all(x > 0 for x in xs) and max(xs) / min(xs) > 30
 
-    fig, (ax, axr) = plt.subplots(2, 1, figsize=(7.5, 6.4), sharex=True,
+    fig, (ax, axr) = plt.subplots(2, 1, figsize=(10, 6.4), sharex=True,
                                   gridspec_kw={"height_ratios": [3, 1.2]})
     weighted = r["quality"]["weighted"]
     for k, sv in enumerate(series):
@@ -103,7 +103,7 @@ def main(argv):
         else:
             title.append(f"{q['key']} = {q['value']:.4g} ± {nan(se):.2g} {u}".rstrip())
     ax.set_title("\n".join(title), fontsize=9)
-    ax.legend(fontsize=7, loc="upper right", ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     ax.grid(True, alpha=0.3)
     axr.grid(True, alpha=0.3)
     fig.tight_layout()

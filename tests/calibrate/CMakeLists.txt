@@ -8,9 +8,4 @@ if(HCA_CALIB_PYTHON)
       ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
       TIMEOUT 180 LABELS calibrate)
   endforeach()
-  add_test(NAME calibrate_recover_surrogate
-           COMMAND ${HCA_CALIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_recover.py surrogate)
-  set_tests_properties(calibrate_recover_surrogate PROPERTIES
-    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 180 LABELS calibrate)
 endif()

@@ -34,7 +34,7 @@ def workdir(name):
     return d
 
 
-def make_data(d, noise=0.01, seed=7):
+def make_data(d, noise=0.01, seed=7, rates=RATES, perms=PERMS):
     """The engine's own strengths at TRUE over the conditions (a study swept by `hca sweep`), with
     seeded Gaussian noise of `noise` (relative) and that sigma; returns the CSV path."""
     study = os.path.join(d, "truth.toml")
@@ -42,8 +42,8 @@ def make_data(d, noise=0.01, seed=7):
         f.write(f'base = "{SCENE}"\n[study]\nname = "truth"\n')
         for k, v in TRUE.items():
             f.write(f'[[factor]]\nkind = "grid"\nkey = "{k}"\nvalues = [{v!r}]\n')
-        f.write(f'[[factor]]\nkind = "grid"\nkey = "loading.strain_rate"\nvalues = {RATES!r}\n')
-        f.write(f'[[factor]]\nkind = "grid"\nkey = "solid.permeability"\nvalues = {PERMS!r}\n')
+        f.write(f'[[factor]]\nkind = "grid"\nkey = "loading.strain_rate"\nvalues = {list(rates)!r}\n')
+        f.write(f'[[factor]]\nkind = "grid"\nkey = "solid.permeability"\nvalues = {list(perms)!r}\n')
     db = os.path.join(d, "truth.sqlite")
     hca("sweep", study, "--db", db, "--jobs", "2", "-q")
     con = sqlite3.connect(db)
@@ -61,7 +61,7 @@ def make_data(d, noise=0.01, seed=7):
     return path
 
 
-def write_calibration(d, data, start, budget=400, method="bobyqa", name="calib", extra=""):
+def write_calibration(d, data, start, budget=400, method="surrogate", name="calib", extra=""):
     path = os.path.join(d, f"{name}.toml")
     with open(path, "w") as f:
         f.write(f'base = "{SCENE}"\n[calibrate]\nname = "{name}"\ndata = "{data}"\noutcome = "first_failure_stress_Pa"\n'

@@ -1,6 +1,6 @@
 """A calibration killed with SIGKILL and restarted gives the same answer and reruns no stored run.
 
-A reference calibration runs to the end in its own store. The same calibration in a second store
+BOBYQA on 4 data rows, tolerance 0.01. A reference calibration runs to the end in its own store. The same calibration in a second store
 is killed (SIGKILL) once 20 runs are stored, then restarted: its parameters and standard errors
 must equal the reference's exactly, every run stored before the kill must be taken from the store
 (its finished_at and session unchanged), and the restart runs only the rest.
@@ -18,8 +18,8 @@ from calibtest import HCA, expect, finish, hca, make_data, report, workdir, writ
 FINISHED = "('ok','max_strain','max_steps','max_time','timeout','unstable','error')"
 
 d = workdir("kill")
-data = make_data(d)
-cal = write_calibration(d, data, start=(50e6, 0.7), extra="tolerance = 0.01")
+data = make_data(d, rates=[50.0, 200.0], perms=[1e-16, 1e-12])  # 4 rows: a short calibration
+cal = write_calibration(d, data, start=(50e6, 0.7), method="bobyqa", budget=200, extra="tolerance = 0.01")
 ref = os.path.join(d, "ref")
 hca("calibrate", cal, "--db", os.path.join(ref, "study.sqlite"), "--jobs", "2", "-q", "--no-plot")
 r_ref = report(os.path.join(ref, "calibration.json"))

@@ -1,10 +1,13 @@
 """hca calibrate recovers known parameters from data the engine made at them.
 
-The data: the tiny saturated sample at sigma_c = 70 MPa and b = 0.5 over 3 strain rates x 3
+The data: the first-failure stress of the tiny saturated sample at sigma_c = 70 MPa and b = 0.5 over 3 strain rates x 3
 permeabilities (A_fluid ~ 1e5 to 1e9 Pa), 1% seeded Gaussian noise, sigma = 1%. The start is
 sigma_c = 50 MPa (-29%) and b = 0.7 (+40%). Claims: each parameter within 2 standard errors and
 within 3% of the truth; the run count is reported and stays within the budget; eq. 13 through
-the model; a second call asks the store and runs nothing.
+the model; a second call asks the store and runs nothing. The method is the surrogate (about 100
+runs); `test_recover.py bobyqa` checks the plain optimizer (about 290 runs: too slow for ctest).
+The first-failure stress, not the peak: at W/d = 10 the peak after the first break scatters by
+about 3% under a 1% change of sigma_c (docs/calibrate.md), the first failure is smooth.
 """
 import os
 import sys
@@ -12,7 +15,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from calibtest import TRUE, expect, finish, hca, make_data, report, workdir, write_calibration  # noqa: E402
 
-method = sys.argv[1] if len(sys.argv) > 1 else "bobyqa"
+method = sys.argv[1] if len(sys.argv) > 1 else "surrogate"
 d = workdir("recover-" + method)
 data = make_data(d)
 cal = write_calibration(d, data, start=(50e6, 0.7), method=method)
