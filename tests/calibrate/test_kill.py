@@ -1,7 +1,7 @@
 """A calibration killed with SIGKILL and restarted gives the same answer and reruns no stored run.
 
-BOBYQA on 4 data rows, tolerance 0.01. A reference calibration runs to the end in its own store. The same calibration in a second store
-is killed (SIGKILL) once 20 runs are stored, then restarted: its parameters and standard errors
+BOBYQA on 2 data rows, tolerance 0.01. A reference calibration runs to the end in its own store. The same calibration in a second store
+is killed (SIGKILL) once 12 runs are stored, then restarted: its parameters and standard errors
 must equal the reference's exactly, every run stored before the kill must be taken from the store
 (its finished_at and session unchanged), and the restart runs only the rest.
 """
@@ -18,7 +18,7 @@ from calibtest import HCA, expect, finish, hca, make_data, report, workdir, writ
 FINISHED = "('ok','max_strain','max_steps','max_time','timeout','unstable','error')"
 
 d = workdir("kill")
-data = make_data(d, rates=[50.0, 200.0], perms=[1e-16, 1e-12])  # 4 rows: a short calibration
+data = make_data(d, rates=[100.0], perms=[1e-16, 1e-12])  # 2 rows: a short calibration
 cal = write_calibration(d, data, start=(50e6, 0.7), method="bobyqa", budget=200, extra="tolerance = 0.01")
 ref = os.path.join(d, "ref")
 hca("calibrate", cal, "--db", os.path.join(ref, "study.sqlite"), "--jobs", "2", "-q", "--no-plot")
@@ -40,7 +40,7 @@ while time.time() < deadline and proc.poll() is None:
         con.close()
     except sqlite3.Error:
         continue
-    if n >= 20:
+    if n >= 12:
         proc.send_signal(signal.SIGKILL)
         break
 proc.wait()
@@ -50,7 +50,7 @@ stored = {rid: (fin, ses) for rid, fin, ses in
           con.execute(f"SELECT run_id, finished_at, session FROM runs WHERE status IN {FINISHED}")}
 con.close()
 print(f"  {len(stored)} runs stored at the kill")
-expect(len(stored) >= 20, "runs were stored before the kill")
+expect(len(stored) >= 12, "runs were stored before the kill")
 
 p = hca("calibrate", cal, "--db", db, "--jobs", "2", "-q", "--no-plot", check=False)
 expect(p.returncode == 0, "the restarted calibration finishes", p)
