@@ -3,7 +3,7 @@
 The golden files were written by the engine before the protocol seam (model version hca-model-1,
 commit db0f349): three single runs at W/d = 20 (dry; undrained k = 0 with b = 0.1 and b = 1:
 summary outcomes and series) and the results table of the quick Fig. 1 study
-(studies/fig1-quick.toml, 36 runs, exported by `hca export`). This test reruns all of them with
+(studies/fig1a-quick.toml, 36 runs, exported by `hca export`). This test reruns all of them with
 the current binary and compares every numeric outcome to 1e-6 relative. The run ids are not
 compared: the model version moved to hca-model-2 (the pore-volume rule of the plastic return
 changed wet plastic results), and a run id hashes it; the study's rows are matched by point.
@@ -112,28 +112,28 @@ def main():
     # the quick Fig. 1 study's results table
     shutil.copytree(os.path.join(ROOT, "studies"), os.path.join(work, "studies"))
     shutil.copytree(os.path.join(ROOT, "scenes"), os.path.join(work, "scenes"))
-    p = subprocess.run([HCA, "sweep", "studies/fig1-quick.toml", "--jobs", "2", "-q"], cwd=work,
+    p = subprocess.run([HCA, "sweep", "studies/fig1a-quick.toml", "--jobs", "2", "-q"], cwd=work,
                        capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"hca sweep exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
-    table = os.path.join(work, "fig1-quick.csv")
-    p = subprocess.run([HCA, "export", "studies/fig1-quick.toml", "--out", table], cwd=work,
+    table = os.path.join(work, "fig1a-quick.csv")
+    p = subprocess.run([HCA, "export", "studies/fig1a-quick.toml", "--out", table], cwd=work,
                        capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"hca export exited {p.returncode}:\n{p.stderr}")
     now = {r["point"]: r for r in read_csv(table)}
-    gold = read_csv(os.path.join(GOLD, "fig1-quick-results.csv"))
-    check(len(now) == len(gold), f"fig1-quick: {len(now)} runs == golden {len(gold)}")
+    gold = read_csv(os.path.join(GOLD, "fig1a-quick-results.csv"))
+    check(len(now) == len(gold), f"fig1a-quick: {len(now)} runs == golden {len(gold)}")
     for g in gold:
         r = now.get(g["point"])
-        check(r is not None, f"fig1-quick: golden point {g['point']} in the table")
+        check(r is not None, f"fig1a-quick: golden point {g['point']} in the table")
         if r is None:
             continue
         for k, v in g.items():
             if exempt(k) or k in ("message", "run_id"):
                 continue
-            same(r.get(k), v, f"fig1-quick point {g['point']}: {k}")
-    print(f"fig1-quick: {len(gold)} runs compared")
+            same(r.get(k), v, f"fig1a-quick point {g['point']}: {k}")
+    print(f"fig1a-quick: {len(gold)} runs compared")
     print(f"largest relative difference: {worst[0]:.3g} ({worst[1]})")
     if failures:
         print(f"{len(failures)} differences beyond {REL:g} relative")
