@@ -39,7 +39,8 @@ std::map<std::string, std::int64_t> status_counts(sweep::Store& store) {
 
 // The fit JSON's parameters/quality/columns; for a collapse those of the best candidate.
 const nlohmann::json& main_fit(const nlohmann::json& fit) {
-  if (fit.value("law", "") == "collapse" && fit.contains("candidates") && !fit["candidates"].empty() &&
+  const std::string law = fit.value("law", "");
+  if ((law == "collapse" || law == "c_solid") && fit.contains("candidates") && !fit["candidates"].empty() &&
       fit["candidates"][0].contains("fit"))
     return fit["candidates"][0]["fit"];
   return fit;
@@ -174,7 +175,8 @@ void record_study_fit(const std::string& study, const nlohmann::json& fit, const
   r.x_column = cols.value("x", std::string());
   r.y_column = cols.value("y", std::string());
   r.sigma_column = cols.value("sigma", std::string());
-  if (r.law == "collapse") r.x_column = "A_fluid C_solid (" + fit.value("best", std::string("?")) + ")";
+  if (r.law == "collapse" || r.law == "c_solid")
+    r.x_column = "A_fluid C_solid (" + fit.value("best", std::string("?")) + ")";
   nlohmann::json sel = selection;
   sel["study"] = study;
   sel["store"] = db;

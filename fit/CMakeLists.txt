@@ -7,6 +7,7 @@ add_library(hca_fit STATIC
   report.cpp
   collapse.cpp
   collapse_report.cpp
+  c_solid_form.cpp
   plot.cpp
   fit_cli.cpp
 )

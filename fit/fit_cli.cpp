@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "fit/c_solid_form.hpp"
 #include "fit/collapse.hpp"
 #include "fit/error.hpp"
 #include "fit/fit_law.hpp"
@@ -27,7 +28,7 @@ double parse_double(const std::string& s, const std::string& what) {
 struct Args {
     std::string data, study, law, x, y, sigma, json_out, residuals_out, normalize = "auto";
     std::vector<std::string> fix, bound;
-    int bootstrap = 0, starts = 6;
+    int bootstrap = 0, starts = 6, folds = 5;
     std::uint64_t seed = 1;
     bool drop = false;
     // plot
@@ -40,7 +41,7 @@ struct Args {
 // fit JSON and plot (CliHooks::output_prefix, record_fit's selection "name").
 std::string fit_name(const Args& a) {
     std::string dx = "a_fluid_Pa", dy = "strength_Pa";
-    if (a.law != "collapse") {
+    if (a.law != "collapse" && a.law != "c_solid") {
         try {
             dx = find_law(a.law).x_column;
             dy = find_law(a.law).y_column;
@@ -70,7 +71,8 @@ nlohmann::json selection_of(const Args& a, const Table& t) {
                         {"seed", a.seed},     {"starts", a.starts}, {"bootstrap", a.bootstrap},
                         {"drop_nonfinite", a.drop}, {"table_rows", t.rows.size()}, {"source", t.source},
                         {"name", fit_name(a)}};
-    if (a.law == "collapse") j["normalize"] = a.normalize;
+    if (a.law == "collapse" || a.law == "c_solid") j["normalize"] = a.normalize;
+    if (a.law == "c_solid") j["folds"] = a.folds;
     return j;
 }
 
@@ -108,6 +110,19 @@ CollapseOptions collapse_options(const Args& a) {
     return o;
 }
 
+CSolidFormOptions c_solid_options(const Args& a) {
+    CSolidFormOptions o;
+    if (!a.y.empty()) o.y_column = a.y;
+    o.normalize = a.normalize == "auto" ? "eq11" : a.normalize;
+    o.folds = a.folds;
+    o.n_random_starts = std::min(a.starts, 4);
+    o.seed = a.seed;
+    o.drop_nonfinite = a.drop;
+    if (!a.fix.empty() || !a.bound.empty() || !a.x.empty() || !a.sigma.empty() || a.bootstrap > 0)
+        throw FitError("--fix, --bound, --x, --sigma and --bootstrap do not apply to law 'c_solid'");
+    return o;
+}
+
 void write_json(const std::string& path, const nlohmann::json& j) {
     if (path == "-") {
         std::cout << j.dump(2) << '\n';
@@ -131,7 +146,8 @@ void write_residuals(const std::string& path, const FitResult& r) {
 void add_common(CLI::App* s, Args& a, const CliHooks& h) {
     s->add_option("--data", a.data, "CSV table of runs (header line with column names)");
     if (h.load_study) s->add_option("study", a.study, "study file whose runs are read from the store");
-    s->add_option("--law", a.law, "law: logistic, dilatancy, shear or collapse")->required();
+    s->add_option("--law", a.law, "law: logistic, dilatancy, shear, collapse or c_solid (rank forms of C_solid)")
+        ->required();
     s->add_option("--x", a.x, "x column (default: logistic a_fluid_Pa, dilatancy loading.normal_stress, shear "
                               "a_fluid_shear_Pa)");
     s->add_option("--y", a.y, "y column (default strength_Pa)");
@@ -139,7 +155,9 @@ void add_common(CLI::App* s, Args& a, const CliHooks& h) {
     s->add_option("--bound", a.bound, "bound a parameter: name=lo:hi (repeatable)");
     s->add_option("--seed", a.seed, "seed of the random starts and of the bootstrap (default 1)");
     s->add_option("--starts", a.starts, "number of random starts besides DIRECT-L and the guess (default 6)");
-    s->add_option("--normalize", a.normalize, "collapse only: auto, none or eq11 (default auto)");
+    s->add_option("--normalize", a.normalize,
+                  "collapse: auto, none or eq11 (default auto); c_solid: eq11 (auto) or plateaus");
+    s->add_option("--folds", a.folds, "c_solid only: cross-validation folds over materials (default 5)");
     s->add_flag("--drop-nonfinite", a.drop, "drop rows with missing/invalid values instead of failing");
 }
 
@@ -184,6 +202,13 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
     fit->callback([fa, hooks] {
         guarded("fit", [&] {
             const Table t = load(*fa, hooks);
+            if (fa->law == "c_solid") {
+                const CSolidFormResult r = rank_c_solid_forms(t, c_solid_options(*fa));
+                table_stream(*fa) << format_table(r);
+                if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
+                if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
+                return;
+            }
             if (fa->law == "collapse") {
                 const CollapseResult r = collapse(t, collapse_options(*fa));
                 table_stream(*fa) << format_table(r);

@@ -164,7 +164,7 @@ FitResult fit_law(const std::string& law_name, const Table& table, const FitOpti
 std::vector<double> evaluate(const FitResult& r, const std::vector<double>& x) {
     std::vector<double> th;
     for (const auto& p : r.params) th.push_back(p.value);
-    if (r.law.rfind("collapse:", 0) == 0) {  // logistic in X = A_fluid C_solid; first 4 parameters
+    if (r.law.rfind("collapse:", 0) == 0 || r.law.rfind("c_solid:", 0) == 0) {  // logistic in X = A_fluid C_solid; first 4 parameters
         if (th.size() < 4) throw FitError("collapse result needs the 4 logistic parameters");
         std::vector<double> out;
         for (double v : x) out.push_back(Logistic::eval(v, th.data()));
