@@ -139,16 +139,17 @@ Scene resolve_scene(const ParamSet& given) {
     f.feedback_gain =
         f.bulk_modulus_Pa * m.biot_a * m.biot_a * beta_eff / (m.porosity * m.bulk_modulus_Pa);
     if (!f.biot_rule && !f.rigid_skeleton) {
-      // model.md 6.1: the stress rule's feedback amplifies flow-induced pressure by 1/(1 - g')
-      // with g' = K_fl a^2/(phi0 K) under kinematic constraint; refuse set-ups near instability.
-      const double g_constrained =
-          f.bulk_modulus_Pa * m.biot_a * m.biot_a / (m.porosity * m.bulk_modulus_Pa);
-      if (g_constrained >= 0.9) {
+      // model.md 6.1, 11.13: the stress rule's feedback amplifies flow-induced pressure by
+      // 1/(1 - g) with the gain of the scene's own closure, g = K_fl a^2 beta_eff/(phi0 K)
+      // (beta_eff = 1 in plane strain, 1 - K/(lambda_L + 2G) in plane stress); refuse set-ups
+      // near instability.
+      const double g_closure = f.feedback_gain;
+      if (g_closure >= 0.9) {
         throw InputError(g.where("solid.porosity"), "solid.porosity, fluid.bulk_modulus",
                          fmt::format("{}, {}", m.porosity, f.bulk_modulus_Pa),
-                         fmt::format("the \"stress\" pore-volume rule's feedback gain K_fl a^2/(phi0 K) "
-                                     "= {:.3g} >= 0.9 makes the pore pressure unstable",
-                                     g_constrained),
+                         fmt::format("the \"stress\" pore-volume rule's feedback gain K_fl a^2 beta/(phi0 K) "
+                                     "= {:.3g} (plane {}, beta = {:.3g}) >= 0.9 makes the pore pressure unstable",
+                                     g_closure, s.plane == Plane::strain ? "strain" : "stress", beta_eff),
                          "a gain below 0.9 (larger phi0 or K, smaller K_fl or a), or "
                          "fluid.pore_volume_rule = \"biot\" (constant Biot modulus, always stable)");
       }

@@ -182,6 +182,32 @@ TEST(Fluid, UndrainedStrengthIsEq11) {
   }
 }
 
+// The feedback-gain guard uses the gain of the scene's own closure (model.md 11.13). phi0 = 0.05 in
+// plane stress has g = K_fl a^2 beta/(phi0 K) = 0.56 (the plane-strain gain 1.49 used to refuse it);
+// it now runs, and stays stable through filtration in the transition (A_fluid = 1e7 Pa, explicit
+// sub-steps sized by (1 - g)) and undrained: status "ok", the P >= 0 floor never hit, the strength
+// between eq. 11 and the dry 70 MPa (measured: 66.4 MPa at A = 1e7 Pa), and the undrained one within
+// 0.5% of eq. 11 (measured: see the printout).
+TEST(Fluid, PlaneStressGainBelowTheGuardRunsStable) {
+  for (const char* k : {"2.5e-15", "0"}) {
+    const Scene s = wet({"solid.porosity=0.05", std::string("solid.permeability=") + k});
+    ASSERT_NEAR(s.fluid->feedback_gain, 0.56, 0.01);
+    const RunResult r = run_scene(s);
+    ASSERT_EQ(r.status, "ok") << r.message;
+    const double st = r.outcomes["strength_Pa"].get<double>();
+    const double eq11 = r.outcomes["sigma_min_eq11_Pa"].get<double>();
+    std::printf("phi0 = 0.05, k = %s: strength %.4f MPa, eq. 11 %.4f MPa, no-root element-steps %g\n", k,
+                st / 1e6, eq11 / 1e6, r.outcomes["pressure_no_root_element_steps"].get<double>());
+    EXPECT_EQ(r.outcomes["pressure_no_root_element_steps"].get<double>(), 0.0);
+    EXPECT_LT(st, 70.5e6);
+    if (std::string(k) == "0") {
+      EXPECT_NEAR(st / eq11, 1.0, 0.005);
+    } else {
+      EXPECT_GT(st, eq11);
+    }
+  }
+}
+
 // Rule "biot", undrained: the pore pressure follows Skempton's B = aM/K_u = 0.549 against the
 // centre element's mean stress change, within 2%.
 TEST(Fluid, BiotRuleUndrainedMatchesSkemptonB) {

@@ -118,13 +118,23 @@ TEST(Identity, RunIdStableUnderFormattingAndChangesWithPhysics) {
 }
 
 TEST(BadInput, StressRuleFeedbackTooStrong) {
-  // K_fl a^2/(phi0 K) = 2.2e9 * 0.65^2 / (0.05 * 12.5e9) = 1.49 >= 0.9: refused, "biot" suggested
-  const auto m = error_of("[solid]\nporosity = 0.05\n[fluid]\nviscosity = 1e-3\n");
+  // The guard uses the gain of the scene's closure, g = K_fl a^2 beta/(phi0 K) (model.md 11.13).
+  // Plane strain (beta = 1): 2.2e9 * 0.65^2 / (0.05 * 12.5e9) = 1.49 >= 0.9: refused, "biot" suggested.
+  const auto m = error_of("[scene]\nplane = \"strain\"\n[solid]\nporosity = 0.05\n[fluid]\nviscosity = 1e-3\n");
   EXPECT_NE(m.find("feedback gain"), std::string::npos) << m;
   EXPECT_NE(m.find("1.49"), std::string::npos) << m;
+  EXPECT_NE(m.find("plane strain"), std::string::npos) << m;
   EXPECT_NE(m.find("\"biot\""), std::string::npos) << m;
   EXPECT_NE(m.find("solid.porosity"), std::string::npos) << m;
   EXPECT_EQ(error_of("[solid]\nporosity = 0.05\n[fluid]\npore_volume_rule = \"biot\"\n"), "");
+  // Plane stress (the uniaxial default, beta = 0.378): phi0 = 0.05 gives g = 0.56, accepted (the
+  // plane-strain gain used to refuse it; tests/engine/test_fluid.cpp runs it); phi0 = 0.02 gives
+  // g = 1.40, still refused.
+  EXPECT_EQ(error_of("[solid]\nporosity = 0.05\n[fluid]\nviscosity = 1e-3\n"), "");
+  const auto ps = error_of("[solid]\nporosity = 0.02\n[fluid]\nviscosity = 1e-3\n");
+  EXPECT_NE(ps.find("feedback gain"), std::string::npos) << ps;
+  EXPECT_NE(ps.find("1.4"), std::string::npos) << ps;
+  EXPECT_NE(ps.find("plane stress"), std::string::npos) << ps;
 }
 
 TEST(BadInput, StressModeNeedsItsTargetAndDuration) {
