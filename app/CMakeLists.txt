@@ -11,7 +11,7 @@ if(HCA_BUILD_FIT)
 endif()
 if(HCA_BUILD_SWEEP AND HCA_BUILD_FIT)
   # `hca fit STUDY.toml` / `hca plot STUDY.toml`: the fitter reads the study's results store.
-  target_sources(hca PRIVATE study_table.cpp)
+  target_sources(hca PRIVATE study_table.cpp report_command.cpp report_uniaxial.cpp)
   target_compile_definitions(hca PRIVATE HCA_HAVE_STUDY_FIT)
   set(HCA_BUILD_STUDY ON PARENT_SCOPE)  # tests/study/ (end-to-end study -> store -> fit) needs both
 else()

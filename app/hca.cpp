@@ -19,6 +19,7 @@
 #include "fit/fit_cli.hpp"
 #endif
 #ifdef HCA_HAVE_STUDY_FIT
+#include "app/report.hpp"
 #include "app/study_table.hpp"
 #endif
 
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
 #endif
 #ifdef HCA_HAVE_STUDY_FIT
   hca::fit::add_cli(app, hca::cli::study_hooks());  // fit/plot also take a STUDY.toml (its results store)
+  hca::cli::add_report_command(app);                // report STUDY.toml: results/<study>/report.md
 #elif defined(HCA_HAVE_FIT)
   hca::fit::add_cli(app);
 #endif

@@ -1,0 +1,203 @@
+// `hca report STUDY.toml`: the study's report from its results store alone (app/report.hpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "app/report.hpp"
+#include "app/study_table.hpp"
+#include "engine/params.hpp"
+#include "engine/run.hpp"
+#include "fit/error.hpp"
+#include "fit/plot.hpp"
+#include "sweep/inspect.hpp"
+#include "sweep/store.hpp"
+#include "sweep/study.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hca::cli {
+
+std::vector<double> ReportContext::distinct(const std::string& column) const {
+  std::vector<double> v;
+  if (!table.has(column)) return v;
+  for (double x : table.column(column))
+    if (std::isfinite(x)) v.push_back(x);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::abs(a); }),
+          v.end());
+  return v;
+}
+
+std::string ReportContext::text_at(const std::string& column, std::size_t row) const {
+  const auto c = text.find(column);
+  if (c == text.end() || !table.has("point")) return "";
+  const auto p = c->second.find(static_cast<long long>(table.column("point")[row]));
+  return p == c->second.end() ? "" : p->second;
+}
+
+std::vector<std::string> ReportContext::text_levels(const std::string& column) const {
+  std::set<std::string> s;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const std::string v = text_at(column, i);
+    if (!v.empty()) s.insert(v);
+  }
+  return {s.begin(), s.end()};
+}
+
+void ReportContext::figure(const std::string& stem, const nlohmann::json& spec, const std::string& caption) {
+  const fs::path prefix = fs::path(out_dir) / stem;
+  const fs::path spec_file = prefix.string() + ".figure.json";
+  {
+    std::ofstream out(spec_file);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write file", spec_file.string()));
+    out << spec.dump(1) << '\n';
+  }
+  const fs::path script = fs::path(fit::plot_script_path({})).parent_path() / "report_figures.py";
+  const std::string cmd = fmt::format("'{}' '{}' '{}' '{}'", fit::python_with_matplotlib(), script.string(),
+                                      spec_file.string(), prefix.string());
+  if (std::system(cmd.c_str()) != 0)
+    throw std::runtime_error(fmt::format("report: the figure script failed: {}", cmd));
+  figures.push_back(stem + ".png");
+  figures.push_back(stem + ".svg");
+  md << fmt::format("![{}]({}.png)\n\n*{}* ([SVG]({}.svg))\n\n", caption, stem, caption, stem);
+}
+
+std::string pm(double value, double error, double scale, int digits) {
+  if (!std::isfinite(error)) return fmt::format("{:.{}g} (undetermined)", value / scale, digits);
+  return fmt::format("{:.{}g} ± {:.2g}", value / scale, digits, error / scale);
+}
+
+std::string pct(double fraction, int digits) { return fmt::format("{:+.{}f} %", 100.0 * fraction, digits); }
+
+namespace {
+
+// Text columns of the results view (e.g. solid.post_failure): point -> value, runs with status ok.
+std::map<std::string, std::map<long long, std::string>> text_columns(const std::string& db) {
+  std::map<std::string, std::map<long long, std::string>> m;
+  sweep::Store store(db, sweep::Store::Mode::read);
+  sweep::Stmt s(store.db(), "SELECT * FROM results WHERE status = 'ok' ORDER BY point");
+  const int n = s.columns();
+  while (s.step())
+    for (int c = 1; c < n; ++c) {
+      const std::string name = s.name(c);
+      if (name == "run_id" || name == "status" || name == "message" || s.type(c) != SQLITE_TEXT) continue;
+      m[name][s.integer(0)] = s.text(c);
+    }
+  return m;
+}
+
+// The header: what was run, by whom (code and model version), how long it took.
+void write_header(ReportContext& c) {
+  std::string description;
+  if (fs::path(c.study).extension() == ".toml") try {
+      description = sweep::read_study(c.study).description;
+    } catch (const std::exception&) {
+      // the study file cannot be read now: the store alone is used
+    }
+  sweep::Store store(c.db, sweep::Store::Mode::read);
+  std::map<std::string, long long> by_status;
+  {
+    sweep::Stmt s(store.db(), "SELECT status, COUNT(*) FROM results GROUP BY status");
+    while (s.step()) by_status[s.text(0)] = s.integer(1);
+  }
+  double cpu_s = 0, span_s = 0;
+  std::string model, code;
+  {
+    sweep::Stmt s(store.db(),
+                  "SELECT SUM(wall_s), (julianday(MAX(finished_at)) - julianday(MIN(started_at))) * 86400, "
+                  "MAX(model_version), MAX(code_version) FROM runs WHERE status = 'ok'");
+    if (s.step()) {
+      cpu_s = s.is_null(0) ? 0 : s.real(0);
+      span_s = s.is_null(1) ? 0 : s.real(1);
+      model = s.is_null(2) ? "?" : s.text(2);
+      code = s.is_null(3) ? "?" : s.text(3);
+    }
+  }
+  long long sessions = 0;
+  {
+    sweep::Stmt s(store.db(), "SELECT COUNT(*) FROM sessions");
+    if (s.step()) sessions = s.integer(0);
+  }
+  std::string statuses;
+  for (const auto& [k, v] : by_status) statuses += fmt::format("{}{} {}", statuses.empty() ? "" : ", ", v, k);
+  c.md << fmt::format("# Report: {}\n\n", c.name);
+  if (!description.empty()) c.md << description << "\n\n";
+  c.md << fmt::format(
+      "Written by `hca report {}` from the results store `{}` alone (model {}, code {}).\n\n"
+      "- Runs: {}.\n"
+      "- Time: {:.0f} s of run wall time summed over the runs; {:.0f} s from the first run's start to the last "
+      "run's end ({} sweep session{}, so this includes any pause between sessions).\n\n",
+      c.study, c.db, model, code, statuses, cpu_s, span_s, sessions, sessions == 1 ? "" : "s");
+  c.summary["runs_by_status"] = by_status;
+  c.summary["run_wall_s_sum"] = cpu_s;
+  c.summary["wall_span_s"] = span_s;
+  c.summary["model_version"] = model;
+  c.summary["code_version"] = code;
+}
+
+void write_report(const std::string& study) {
+  ReportContext c;
+  c.study = study;
+  c.db = study_db(study);
+  c.name = fs::path(study).extension() == ".toml" ? sweep::study_name_of(study)
+                                                   : fs::path(c.db).parent_path().filename().string();
+  c.out_dir = fs::path(c.db).parent_path().string();
+  c.table = load_study_table(study);
+  c.text = text_columns(c.db);
+  write_header(c);
+  int written = 0;
+  for (const ReportSection& s : report_sections()) {
+    if (!s.applies(c)) continue;
+    s.write(c);
+    c.summary["sections"].push_back(s.kind);
+    ++written;
+  }
+  if (written == 0)
+    c.md << "No section of the report applies to these runs (known kinds: a Fig. 1 panel of strength against "
+            "A_fluid, the post-failure contact laws, the Fig. 2 collapse across materials).\n";
+  c.summary["figures"] = c.figures;
+  const fs::path md = fs::path(c.out_dir) / "report.md", js = fs::path(c.out_dir) / "report.json";
+  {
+    std::ofstream out(md);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write file", md.string()));
+    out << c.md.str();
+  }
+  {
+    std::ofstream out(js);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write file", js.string()));
+    out << c.summary.dump(2) << '\n';
+  }
+  std::cout << fmt::format("wrote {} ({} section{}, {} figure files) and {}\n", md.string(), written,
+                           written == 1 ? "" : "s", c.figures.size(), js.string());
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  auto study = std::make_shared<std::string>();
+  CLI::App* r = app.add_subcommand(
+      "report", "write results/<study>/report.md (figures, fits with errors, the paper's values) from the store");
+  r->add_option("study", *study, "study file (its store results/<name>/study.sqlite is read) or a store")->required();
+  r->callback([study] {
+    try {
+      write_report(*study);
+    } catch (const fit::FitError& e) {
+      std::cerr << "hca report: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(2);
+    } catch (const InputError& e) {
+      std::cerr << "hca report: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(2);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hca report: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(1);
+    }
+  });
+}
+
+}  // namespace hca::cli
