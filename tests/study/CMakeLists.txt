@@ -12,6 +12,16 @@ if(HCA_STUDY_PYTHON)
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300 LABELS study)
 endif()
+# Fig. 1b (b = 1) and Fig. 2 (the collapse across materials, the forms of C_solid): reduced or quick
+# studies end to end, with `hca report`.
+if(HCA_STUDY_PYTHON)
+  foreach(t fig1b_data fig2_data)
+    add_test(NAME study_${t} COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
+    set_tests_properties(study_${t} PROPERTIES
+      ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+      TIMEOUT 300 LABELS study)
+  endforeach()
+endif()
 # The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
 if(HCA_STUDY_PYTHON)
   add_test(NAME golden_uniaxial

@@ -1,6 +1,6 @@
-"""The data behind Fig. 1 (docs/results.md): a reduced version of studies/fig1-quick.toml.
+"""The data behind Fig. 1 (docs/results.md): a reduced version of studies/fig1a-quick.toml.
 
-Builds a study from studies/fig1-quick.toml with the same base scene, variables and derived
+Builds a study from studies/fig1a-quick.toml with the same base scene, variables and derived
 settings (permeability from A_fluid, d = W / 20), but only two strain rates (12.5 and 25 1/s) and
 four values of A_fluid (the quick study's smallest, 1e7 and 3e7 Pa, and its largest), runs it with
 `hca sweep --jobs 2`, and checks:
@@ -8,11 +8,13 @@ four values of A_fluid (the quick study's smallest, 1e7 and 3e7 Pa, and its larg
   * strength (peak) at the smallest A within 2 % of the dry value 70 MPa (drained limit);
   * strength at the largest A within 3 % of eq. 11's sigma_min (outcome sigma_min_eq11_Pa);
   * the strength falls along A: s(A_min) > s(1e7 Pa) > s(A_max);
-  * rows at different strain rates agree: at each A the strengths (and first-failure stresses)
-    of the two rates within 2 % of each other (the measured spread is printed);
+  * rows at different strain rates agree: at each A the first-failure stresses of the two rates
+    within 0.5 % of each other (measured <= 0.02 %), the peaks within 2 % (the measured spread is
+    printed);
   * no peak is above 1.05 x 70 MPa (a post-failure spike would show up here);
-and that `hca fit STUDY --law logistic` reads the store, writes fit-logistic.json beside it and
-adds a row to the store's `fits` table.
+that `hca fit STUDY --law logistic` reads the store, writes fit-logistic.json beside it and
+adds a row to the store's `fits` table; and that `hca report STUDY` writes report.md with the Fig. 1a
+section and its figures.
 
 Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN = the hca binary; ~25 s on 2 cores.
 """
@@ -28,7 +30,7 @@ import tomllib
 
 HCA = os.environ.get("HCA_BIN", "hca")
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-QUICK = os.path.join(ROOT, "studies", "fig1-quick.toml")
+QUICK = os.path.join(ROOT, "studies", "fig1a-quick.toml")
 
 SIGMA_DRY = 70.0e6          # dry strength = sigma_c (model.md sec. 9, 11.6)
 RATES = [12.5, 25.0]
@@ -114,11 +116,11 @@ def main():
               f"rate {rate:g}: strength falls along A: {s_lo / 1e6:.2f} > {s_mid / 1e6:.2f} > {s_hi / 1e6:.2f} MPa")
     worst = {0: 0.0, 1: 0.0}
     for a in (a_lo, A_MID, A_PEAK_RATE, a_hi):
-        for k, name in ((0, "strength"), (1, "first failure")):
+        for k, name, tol in ((0, "strength", 0.02), (1, "first failure", 0.005)):
             v = [data[(r, a)][k] for r in RATES]
             spread = (max(v) - min(v)) / (sum(v) / len(v))
             worst[k] = max(worst[k], spread)
-            check(spread <= 0.02, f"A = {a:.3g} Pa: {name} at rates {RATES} within 2 % "
+            check(spread <= tol, f"A = {a:.3g} Pa: {name} at rates {RATES} within {100 * tol:g} % "
                   f"(spread {100 * spread:.3f} %: {', '.join(f'{x / 1e6:.3f}' for x in v)} MPa)")
     print(f"      largest spread between rates: strength {100 * worst[0]:.3f} %, first failure {100 * worst[1]:.3f} %")
     top = max(v[0] for v in data.values())
@@ -137,6 +139,15 @@ def main():
     if fits:
         params = json.loads(fits[0][5])
         check(set(params) == {"sigma_min", "sigma_max", "x0", "p"}, f"its parameters: {sorted(params)}")
+
+    # the report from the store alone
+    p = subprocess.run([HCA, "report", study], cwd=work, capture_output=True, text=True)
+    check(p.returncode == 0, f"hca report STUDY exits 0 (got {p.returncode}: {p.stderr.strip()[-300:]})")
+    rdir = os.path.join(work, "results", "fig1-reduced")
+    md = open(os.path.join(rdir, "report.md")).read() if os.path.exists(os.path.join(rdir, "report.md")) else ""
+    check("## Fig. 1a" in md and "### Against the paper" in md, "report.md has the Fig. 1a section and the paper table")
+    for f in ("fig1-reduced.png", "fig1-reduced.svg", "fig1-reduced-first-failure.png"):
+        check(os.path.exists(os.path.join(rdir, f)), f"report figure {f} written")
     if failures:
         print(f"{len(failures)} check(s) failed; data kept in {work}")
         sys.exit(1)
