@@ -184,10 +184,10 @@ TEST(Fluid, UndrainedStrengthIsEq11) {
 
 // The feedback-gain guard uses the gain of the scene's own closure (model.md 11.13). phi0 = 0.05 in
 // plane stress has g = K_fl a^2 beta/(phi0 K) = 0.56 (the plane-strain gain 1.49 used to refuse it);
-// it now runs, and stays stable through filtration in the transition (A_fluid = 1e7 Pa, explicit
-// sub-steps sized by (1 - g)) and undrained: status "ok", the P >= 0 floor never hit, the strength
-// between eq. 11 and the dry 70 MPa (measured: 66.4 MPa at A = 1e7 Pa), and the undrained one within
-// 0.5% of eq. 11 (measured: see the printout).
+// it now runs, and stays stable through filtration in the transition (A_fluid = 1.25e7 Pa, explicit
+// sub-steps sized by (1 - g)) and undrained: status "ok", the pressure equation always has its root,
+// the strength between eq. 11 and the dry 70 MPa (measured: 60.21 MPa against eq. 11's 56.97 MPa),
+// and the undrained one within 0.5% of eq. 11 (measured 56.81 MPa, -0.27%).
 TEST(Fluid, PlaneStressGainBelowTheGuardRunsStable) {
   for (const char* k : {"2.5e-15", "0"}) {
     const Scene s = wet({"solid.porosity=0.05", std::string("solid.permeability=") + k});

@@ -90,7 +90,7 @@ TEST(CSolidForm, PowerLawRecoversKnownExponents) {
         if (j < 4) stress += e;
     }
     EXPECT_NEAR(stress, -0.5, 1e-12);
-    // noise 0.01 in y: the true form's held-out residual is the noise (measured 0.0104), the seed
+    // noise 0.01 in y: the true form's held-out residual is the noise (measured 0.0096), the seed
     // readings several times worse
     EXPECT_LT(pl.cv_rms, 0.015);
     EXPECT_GT(form(r, "elast_strength").cv_rms, 2 * pl.cv_rms);
