@@ -126,14 +126,22 @@ void write_header(ReportContext& c) {
   }
   std::string statuses;
   for (const auto& [k, v] : by_status) statuses += fmt::format("{}{} {}", statuses.empty() ? "" : ", ", v, k);
+  std::string why;  // the messages of the runs that did not end ok
+  {
+    sweep::Stmt s(store.db(), "SELECT status, message, COUNT(*), MIN(point), MAX(point) FROM results "
+                              "WHERE status NOT IN ('ok', 'pending', 'running') GROUP BY status, message");
+    while (s.step())
+      why += fmt::format("  - {} × {}: {} (points {}–{})\n", s.integer(2), s.text(0), s.is_null(1) ? "" : s.text(1),
+                         s.integer(3), s.integer(4));
+  }
   c.md << fmt::format("# Report: {}\n\n", c.name);
   if (!description.empty()) c.md << description << "\n\n";
   c.md << fmt::format(
       "Written by `hca report {}` from the results store `{}` alone (model {}, code {}).\n\n"
-      "- Runs: {}.\n"
+      "- Runs: {}.\n{}"
       "- Time: {:.0f} s of run wall time summed over the runs; {:.0f} s from the first run's start to the last "
       "run's end ({} sweep session{}, so this includes any pause between sessions).\n\n",
-      c.study, c.db, model, code, statuses, cpu_s, span_s, sessions, sessions == 1 ? "" : "s");
+      c.study, c.db, model, code, statuses, why, cpu_s, span_s, sessions, sessions == 1 ? "" : "s");
   c.summary["runs_by_status"] = by_status;
   c.summary["run_wall_s_sum"] = cpu_s;
   c.summary["wall_span_s"] = span_s;

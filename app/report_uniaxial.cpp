@@ -268,13 +268,38 @@ void fig1_write(ReportContext& c) {
   }
   if (gap > 0.01 * sc) {
     c.md << fmt::format("- Peak and first failure part: the peak exceeds the first failure by up to {:.2f} MPa (A = "
-                        "{:.3g} Pa), because after the centre fails the drained rim keeps carrying load. The paper's "
-                        "σcomp is read here as the peak; the first failure is the curve that depends on A alone.\n",
+                        "{:.3g} Pa), because after the centre fails the drained rim keeps carrying load (model.md "
+                        "sec. 11.14).\n",
                         gap / 1e6, gap_A);
     ++n_diff;
   }
   if (n_diff == 0) c.md << "- Nothing beyond the fits' errors.\n";
   c.md << "\n";
+
+  // which curve is the paper's sigma_comp: the one with p nearer 1.8 and the rows at different rates on one curve
+  {
+    const double dp_peak = std::abs(pP.value / kPaperP - 1), dp_first = std::abs(pF.value / kPaperP - 1);
+    const bool p_first = dp_first < dp_peak, spread_first = worst_first < worst_peak || k.rates.size() < 2;
+    c.md << fmt::format(
+        "**Which curve is the paper's σcomp.** The paper's curve has p ≈ 1.8 and one curve for all rates. "
+        "p: {} on the peak, {} on the first failure ({} and {} from 1.8){}. ",
+        pm(pP.value, pP.std_error, 1.0, 3), pm(pF.value, pF.std_error, 1.0, 3), pct(pP.value / kPaperP - 1, 0),
+        pct(pF.value / kPaperP - 1, 0),
+        k.rates.size() > 1 ? fmt::format("; the largest spread between rates at equal A: {:.3f} % on the peak, {:.3f} % on "
+                                         "the first failure",
+                                         100 * worst_peak, 100 * worst_first)
+                           : std::string());
+    if (std::abs(pP.value - pF.value) < 2 * std::hypot(pP.std_error, pF.std_error) && gap <= 0.01 * sc)
+      c.md << "The two curves agree within their errors here, so the question does not arise for this panel.\n\n";
+    else if (p_first && spread_first)
+      c.md << "Both measures point to the **first-failure stress**: it is the curve that behaves as the paper's "
+              "σcomp does.\n\n";
+    else if (!p_first && !spread_first)
+      c.md << "Both measures point to the **peak**.\n\n";
+    else
+      c.md << "The measures disagree (one favours each curve); both are reported.\n\n";
+    c.summary["fig1"]["sigma_comp_reading"] = p_first && spread_first ? "first_failure" : (!p_first && !spread_first ? "peak" : "mixed");
+  }
 
   // the data
   c.md << "### The data (MPa)\n\n| A_fluid (Pa) | peak";
@@ -403,9 +428,43 @@ bool collapse_applies(const ReportContext& c) {
 }
 
 void collapse_write(ReportContext& c) {
+  // a material whose runs did not all end ok (e.g. stopped at run.max_strain before failing) has no
+  // complete curve: it is left out, and named
+  std::string left_out;
+  {
+    std::size_t n0 = 0;
+    const std::vector<int> m0 = materials_of(c, &n0);
+    std::map<int, std::size_t> count;
+    for (int m : m0) ++count[m];
+    std::size_t full = 0;
+    for (const auto& [m, k] : count) full = std::max(full, k);
+    fit::Table kept = c.table;
+    kept.rows.clear();
+    kept.lines.clear();
+    for (std::size_t i = 0; i < c.table.rows.size(); ++i) {
+      if (count[m0[i]] == full) {
+        kept.rows.push_back(c.table.rows[i]);
+        if (i < c.table.lines.size()) kept.lines.push_back(c.table.lines[i]);
+      }
+    }
+    for (const auto& [m, k] : count)
+      if (k < full) {
+        std::size_t i = 0;
+        while (m0[i] != m) ++i;
+        left_out += fmt::format("{}E = {:.3g} GPa, σc = {:.4g} MPa, b = {:.3g} ({} of {} runs ok)", left_out.empty() ? "" : "; ",
+                                c.table.column("solid.young_modulus")[i] / 1e9,
+                                c.table.column("solid.compressive_strength")[i] / 1e6,
+                                c.table.column("solid.pore_pressure_factor")[i], k, full);
+      }
+    c.table = kept;
+  }
   std::size_t n_mat = 0;
   const std::vector<int> mat = materials_of(c, &n_mat);
   c.md << fmt::format("## Fig. 2: the collapse across {} materials\n\n", n_mat);
+  if (!left_out.empty())
+    c.md << fmt::format("Left out, because not all of their runs ended ok (the runs by status above say why): {}.\n\n",
+                        left_out);
+  c.summary["fig2"]["left_out"] = left_out;
   c.md << "Eq. 13 in X = A_fluid C_solid / B0 (B0 = 1 Pa^½) fitted to all runs at once, for each form of C_solid "
           "(`hca fit STUDY --law c_solid`, docs/fit.md): the two seed readings of eq. 12 (model.md sec. 8) and the "
           "data-driven product of powers over E, K, K_fl, σc, a, φ0, b with the stress exponents constrained to sum "
