@@ -15,6 +15,7 @@ the forms of C_solid on the committed results of studies/fig2-full.toml.
 
 Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN = the hca binary.
 """
+import csv
 import json
 import os
 
@@ -69,6 +70,9 @@ def main():
 
     # the committed full study
     if check(os.path.exists(FULL_CSV), f"committed {os.path.relpath(FULL_CSV, ROOT)}"):
+        statuses = [r["status"] for r in csv.DictReader(open(FULL_CSV))]
+        check(len(statuses) == 288 and set(statuses) == {"ok"}, f"its 288 runs all ended ok ({len(statuses)} rows, "
+              f"statuses {sorted(set(statuses))})")
         p = run(["fit", "--data", FULL_CSV, "--law", "c_solid", "--json", "-"], work, "c_solid on fig2-full")
         j = json.loads(p.stdout)
         by = {c["name"]: c for c in j["candidates"]}
