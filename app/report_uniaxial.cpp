@@ -259,11 +259,17 @@ void fig1_write(ReportContext& c) {
                         dip / 1e6, dip_A, pct(dip / eq11 - 1));
     ++n_diff;
   }
-  if (std::abs(und_peak / eq11 - 1) > 0.002) {
-    c.md << fmt::format("- The largest A ({:.3g} Pa) stays {} from eq. 11 on the peak: the lateral faces' end elements "
-                        "are held at P0 whatever k is (a drained rim one element wide, docs/model.md \"Fluid "
-                        "boundaries\"), which halves with d.\n",
-                        k.A.back(), pct(und_peak / eq11 - 1));
+  if (und_first / eq11 - 1 < -0.002) {
+    c.md << fmt::format("- At the largest A ({:.3g} Pa) the first failure stays {} from eq. 11: the lateral faces' end "
+                        "elements are held at P0 whatever k is (a drained rim one element wide, docs/model.md "
+                        "\"Fluid boundaries\"), which halves with d.\n",
+                        k.A.back(), pct(und_first / eq11 - 1));
+    ++n_diff;
+  }
+  if (und_peak / eq11 - 1 > 0.002) {
+    c.md << fmt::format("- At the largest A the peak (mean over the rates) is {} above eq. 11, with a spread of {:.2f} % "
+                        "between the rates: a row reloads after its first failure there (the data below).\n",
+                        pct(und_peak / eq11 - 1), 100 * std::max(0.0, spread_at(k, k.A.size() - 1, false)));
     ++n_diff;
   }
   if (gap > 0.01 * sc) {
