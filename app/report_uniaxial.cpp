@@ -13,6 +13,7 @@
 
 #include "app/report.hpp"
 #include "fit/c_solid_form.hpp"
+#include "fit/error.hpp"
 #include "fit/fit_law.hpp"
 #include "fit/plot.hpp"
 #include "fit/report.hpp"
@@ -486,7 +487,13 @@ void collapse_write(ReportContext& c) {
     fit::CSolidFormOptions o;
     o.y_column = x.y;
     o.normalize = x.norm;
-    x.r = fit::rank_c_solid_forms(c.table, o);
+    try {
+      x.r = fit::rank_c_solid_forms(c.table, o);
+    } catch (const fit::FitError& e) {  // too few materials or points for the free form: said, not fatal
+      c.md << fmt::format("The forms of C_solid cannot be ranked on these runs ({}): {}.\n\n", x.y, e.what());
+      c.summary["fig2"]["error"] = e.what();
+      return;
+    }
     c.summary["fig2"][x.y + ":" + x.norm] = fit::to_json(x.r);
   }
   c.md << "### Scores of the forms\n\ncv_rms: root-mean-square residual on held-out materials; rms: in sample "

@@ -6,7 +6,8 @@ the forms of C_solid on the committed results of studies/fig2-full.toml.
      * every run ends ok (the gain guard of the scene's closure lets each material run);
      * strength falls from near its drained plateau to near its undrained one: the peak at
        A = 1e4 Pa within 3 % of sigma_c (the dry strength) and the first failure at 1e10 Pa within
-       3 % of eq. 11 (W/d = 10: the drained rim one element wide is twice as wide as at W/d = 20);
+       3 % of eq. 11 (W/d = 10: the drained rim one element wide is twice as wide as at W/d = 20;
+       measured +0.47 % at most, and -2.85 % for the material with the largest step);
    then `hca fit STUDY --law c_solid` (three forms ranked, cross-validated) and `hca report STUDY`
    (the Fig. 2 section: the scores, the exponents with errors, the figures PNG + SVG).
 2. On results/fig2-full/results.csv (committed with the study's report), `hca fit --law c_solid`:
