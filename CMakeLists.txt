@@ -11,13 +11,30 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(HCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HCA_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang++; implies HCA_SANITIZE)" OFF)
 option(HCA_BUILD_TESTS "Build the test suite" ON)
 option(HCA_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(HCA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HCA_FUZZ=ON needs clang (libFuzzer): configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (Debian clang-14, "
+                        "libclang-rt-14-dev); this build uses ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(HCA_SANITIZE ON CACHE BOOL "Build with AddressSanitizer and UndefinedBehaviorSanitizer" FORCE)
+  # Coverage feedback for libFuzzer in every library; the harnesses link -fsanitize=fuzzer
+  # (fuzz/CMakeLists.txt). Tests of the same build run with it unchanged (ASan's runtime has the
+  # coverage callbacks).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(HCA_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # GCC's `undefined` group leaves float-cast-overflow out (an out-of-range double -> int cast,
+  # e.g. a sub-step count); no recovery, so that any report ends the process and fails the test.
+  set(HCA_SANITIZERS address,undefined,float-cast-overflow)
+  add_compile_options(-fsanitize=${HCA_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HCA_SANITIZERS} -fno-sanitize-recover=all)
+  add_compile_options(-g1)  # line numbers in the reports, little build time
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -62,4 +79,7 @@ endif()
 if(HCA_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(HCA_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -6,14 +6,22 @@ add_executable(engine_tests
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(engine_tests PRIVATE hca_engine GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
+# Labels (docs/reliability.md): `unit` = the laws, the parameter registry and bad input, each test
+# well under a second; everything else runs the engine on a sample (`physics`; `slow` when one test
+# takes more than about 30 s in Release on the loaded 2-core machine).
+set(HCA_ENGINE_UNIT_SUITES
+    "BadInput.*:Identity.*:CoulombContact.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:StressInvariants.*:PoreFluidLaw.*")
+gtest_discover_tests(engine_tests TEST_FILTER "${HCA_ENGINE_UNIT_SUITES}"
+                     DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "engine;unit")
+gtest_discover_tests(engine_tests TEST_FILTER "-${HCA_ENGINE_UNIT_SUITES}"
+                     DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "engine;physics")
 
 # The CLI's bad-input paths end the process with a message and exit code 2.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:hca>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set_tests_properties(cli_bad_input PROPERTIES LABELS engine)
+set_tests_properties(cli_bad_input PROPERTIES LABELS "engine;unit")
 
 # docs/parameters.md is generated from the registry: it must be current.
 add_test(NAME parameters_doc_current
          COMMAND sh -c "$<TARGET_FILE:hca> params --markdown | diff -u ${PROJECT_SOURCE_DIR}/docs/parameters.md -")
-set_tests_properties(parameters_doc_current PROPERTIES LABELS engine)
+set_tests_properties(parameters_doc_current PROPERTIES LABELS "engine;unit")
