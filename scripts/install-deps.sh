@@ -8,6 +8,7 @@ PKGS=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev libmuparser-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  clang clang-14 libclang-rt-14-dev llvm-14   # the sanitizer + libFuzzer build of .ci/run (llvm-symbolizer)
   gnuplot-nox python3 python3-matplotlib python3-numpy python3-h5py hdf5-tools sqlite3
 )
 missing=()
