@@ -234,12 +234,20 @@ void read_scene_table(const toml::table& root, const std::string& file, ParamSet
 ParamSet read_scene_file(const std::string& path) {
   ParamSet set;
   set.file = path;
-  if (!std::filesystem::exists(path))
-    throw InputError(SourceLoc{path, 0, 0}, "", "", "scene file not found", "a readable TOML file");
-  if (!std::filesystem::is_regular_file(path))
+  // error_code overloads: a path that cannot be looked up (e.g. a name over NAME_MAX) is bad
+  // input, not a filesystem_error.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st))
     throw InputError(SourceLoc{path, 0, 0}, "", "",
-                     std::filesystem::is_directory(path) ? "is a directory, not a scene file"
-                                                         : "is not a regular file",
+                     ec && ec != std::errc::no_such_file_or_directory
+                         ? "scene file cannot be opened: " + ec.message()
+                         : "scene file not found",
+                     "a readable TOML file");
+  if (!std::filesystem::is_regular_file(st))
+    throw InputError(SourceLoc{path, 0, 0}, "", "",
+                     std::filesystem::is_directory(st) ? "is a directory, not a scene file"
+                                                       : "is not a regular file",
                      "a readable TOML file");
   toml::table root;
   try {

@@ -232,6 +232,17 @@ std::vector<std::string> Study::columns() const {
   return c;
 }
 
+namespace {
+// "" when `p` names something that exists; else why not: "not found", or the system's reason for a
+// path that cannot even be looked up (e.g. "File name too long"), which std::filesystem::exists
+// would throw as filesystem_error.
+std::string unreadable_path(const std::string& p) {
+  std::error_code ec;
+  if (std::filesystem::exists(p, ec)) return "";
+  return ec ? "cannot be opened: " + ec.message() : "not found";
+}
+}  // namespace
+
 Study read_study(const std::string& path) {
   Study st;
   st.file = path;
@@ -291,8 +302,8 @@ Study read_study(const std::string& path) {
     std::filesystem::path p(*s);
     if (p.is_relative()) p = std::filesystem::path(dir) / p;
     st.base_file = p.lexically_normal().string();
-    if (!std::filesystem::exists(st.base_file))
-      fail(loc_of(*base, path), "base", "\"" + *s + "\"", "base scene file not found (" + st.base_file + ")",
+    if (const std::string why = unreadable_path(st.base_file); !why.empty())
+      fail(loc_of(*base, path), "base", "\"" + *s + "\"", "base scene file " + why + " (" + st.base_file + ")",
            "a scene file path relative to the study file");
     st.base = read_scene_file(st.base_file);
   } else if (const auto* t = base->as_table()) {
@@ -303,8 +314,8 @@ Study read_study(const std::string& path) {
       std::filesystem::path p(*fname);
       if (p.is_relative()) p = std::filesystem::path(dir) / p;
       st.base_file = p.lexically_normal().string();
-      if (!std::filesystem::exists(st.base_file))
-        fail(loc_of(*f, path), "base.file", "\"" + *fname + "\"", "base scene file not found (" + st.base_file + ")",
+      if (const std::string why = unreadable_path(st.base_file); !why.empty())
+        fail(loc_of(*f, path), "base.file", "\"" + *fname + "\"", "base scene file " + why + " (" + st.base_file + ")",
              "a scene file path relative to the study file");
       st.base = read_scene_file(st.base_file);
       st.base.file = path;

@@ -22,6 +22,7 @@ SCN=$(dirname "$DATA")/../../scenes
 expect 2 "is a directory" -- run "$tmp" --out "$tmp/o7"
 expect 2 "is a directory" -- run / --out "$tmp/o7"
 expect 2 "not a regular file" -- run /dev/null --out "$tmp/o7"
+expect 2 "cannot be opened: File name too long" -- run "$tmp/$(printf 'x%.0s' $(seq 1 300)).toml" --out "$tmp/o7"
 expect 2 "the scene is empty" -- run "$tmp/empty.toml" --out "$tmp/o7"
 expect 2 "this scene is dry" -- run "$SCN/uniaxial-dry.toml" --set solid.permeability=1e-15 --out "$tmp/o7"
 expect 2 "stable bound" -- run "$SCN/uniaxial-dry.toml" --set numerics.dt_safety=0.5 --out "$tmp/o7"
