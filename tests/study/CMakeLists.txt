@@ -10,7 +10,7 @@ if(HCA_STUDY_PYTHON)
            COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fig1_data.py)
   set_tests_properties(study_fig1_data PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS study)
+    TIMEOUT 300 LABELS "study;slow")
 endif()
 # The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
 if(HCA_STUDY_PYTHON)
@@ -18,5 +18,5 @@ if(HCA_STUDY_PYTHON)
            COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_golden_uniaxial.py)
   set_tests_properties(golden_uniaxial PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600 LABELS study)
+    TIMEOUT 600 LABELS "study;slow")
 endif()

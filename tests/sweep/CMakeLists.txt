@@ -11,9 +11,16 @@ if(HCA_SYSTEM_PYTHON)
             design_limits store_open merge_atomic profiles)
     add_test(NAME sweep_${t}
              COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
+    # Labels (docs/reliability.md): the tests that only read studies (no run) are `unit`; the
+    # others run small studies (`study`).
+    if(t MATCHES "^(malformed|derive|design_limits)$")
+      set(kind unit)
+    else()
+      set(kind study)
+    endif()
     set_tests_properties(sweep_${t} PROPERTIES
       ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-      SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS sweep)
+      SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS "sweep;${kind}")
   endforeach()
 endif()
 if(HCA_SYSTEM_PYTHON)
@@ -23,12 +30,12 @@ if(HCA_SYSTEM_PYTHON)
            COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crash_safety.py --kills 5 --reps 10)
   set_tests_properties(sweep_crash_safety PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS sweep)
+    TIMEOUT 300 LABELS "sweep;study;slow")
 endif()
 if(HCA_SYSTEM_PYTHON)
   # The newcomer's session of README.md, extracted from the README and run as written.
   add_test(NAME readme_session COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_readme_session.py)
   set_tests_properties(readme_session PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS "sweep;readme")
+    TIMEOUT 300 LABELS "sweep;readme;study")
 endif()
