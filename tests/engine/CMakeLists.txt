@@ -8,13 +8,15 @@ target_link_libraries(engine_tests PRIVATE hca_engine GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Labels (docs/reliability.md): `unit` = the laws, the parameter registry and bad input, each test
 # well under a second; everything else runs the engine on a sample (`physics`; `slow` when one test
-# takes more than about 30 s in Release on the loaded 2-core machine).
+# takes more than about 30 s in Release on the loaded 2-core machine). One label per discovered
+# test: CMake 3.25's gtest_discover_tests cannot pass a list-valued property (LABELS "a;b" arrives
+# as LABELS a b), so these entries carry their kind, not the area.
 set(HCA_ENGINE_UNIT_SUITES
     "BadInput.*:Identity.*:CoulombContact.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:StressInvariants.*:PoreFluidLaw.*")
 gtest_discover_tests(engine_tests TEST_FILTER "${HCA_ENGINE_UNIT_SUITES}"
-                     DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "engine;unit")
+                     DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 gtest_discover_tests(engine_tests TEST_FILTER "-${HCA_ENGINE_UNIT_SUITES}"
-                     DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "engine;physics")
+                     DISCOVERY_TIMEOUT 60 PROPERTIES LABELS physics)
 
 # The CLI's bad-input paths end the process with a message and exit code 2.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:hca>

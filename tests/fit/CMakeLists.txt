@@ -6,4 +6,4 @@ add_executable(fit_tests
 )
 target_link_libraries(fit_tests PRIVATE hca_fit GTest::gtest_main)
 target_compile_definitions(fit_tests PRIVATE HCA_FIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
-gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS "fit;unit")
+gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS unit)

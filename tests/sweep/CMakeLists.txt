@@ -3,7 +3,7 @@
 add_executable(sweep_tests test_expand.cpp test_run_id.cpp test_store.cpp test_fits.cpp)
 target_link_libraries(sweep_tests PRIVATE hca_sweep GTest::gtest_main)
 target_compile_definitions(sweep_tests PRIVATE HCA_SWEEP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(sweep_tests PROPERTIES LABELS "sweep;unit")
+gtest_discover_tests(sweep_tests PROPERTIES LABELS unit)
 
 find_program(HCA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(HCA_SYSTEM_PYTHON)
