@@ -10,7 +10,7 @@ if(HCA_STUDY_PYTHON)
            COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fig1_data.py)
   set_tests_properties(study_fig1_data PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS study)
+    TIMEOUT 300 LABELS "study;slow")
 endif()
 # Fig. 1b (b = 1) and Fig. 2 (the collapse across materials, the forms of C_solid): reduced or quick
 # studies end to end, with `hca report`.
@@ -28,7 +28,7 @@ if(HCA_STUDY_PYTHON)
            COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_golden_uniaxial.py)
   set_tests_properties(golden_uniaxial PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600 LABELS study)
+    TIMEOUT 600 LABELS "study;slow")
 endif()
 # The stability map's quick variant: every run ok within its balances, a named stop or a named
 # failure (docs/stability.md); ~20-40 s on 2 cores.
