@@ -13,6 +13,7 @@
 
 #include "app/report.hpp"
 #include "fit/c_solid_form.hpp"
+#include "sweep/store.hpp"
 #include "fit/error.hpp"
 #include "fit/fit_law.hpp"
 #include "fit/plot.hpp"
@@ -111,6 +112,19 @@ double mean_at(const Curves& k, std::size_t ia, bool first) {
   return n ? s / n : NAN;
 }
 
+// The largest inertia rate (numerics.inertia_strain_rate, mass scaling) of the stored runs' resolved
+// scenes, and the slowest nominal rate: rows slower than the inertia rate are the inertia-rate run
+// in stretched time (docs/model.md "Mass scaling"), so their agreement across rates is by
+// construction.
+std::pair<double, double> inertia_and_slowest_rate(const ReportContext& c) {
+  sweep::Store store(c.db, sweep::Store::Mode::read);
+  sweep::Stmt s(store.db(),
+                "SELECT MAX(COALESCE(json_extract(scene, '$.\"numerics.inertia_strain_rate\"'), 0)), "
+                "MIN(json_extract(scene, '$.\"loading.strain_rate\"')) FROM runs WHERE status = 'ok'");
+  if (!s.step()) return {0.0, 0.0};
+  return {s.real(0), s.real(1)};
+}
+
 bool fig1_applies(const ReportContext& c) {
   if (!has_fig1_columns(c) || c.text_levels("solid.post_failure").size() > 1) return false;
   std::size_t n = 0;
@@ -129,10 +143,24 @@ void fig1_write(ReportContext& c) {
   c.md << fmt::format("## Fig. {}: strength against A_fluid (b = {:g}, φ0 = {:g})\n\n", panel, b, phi0);
   std::string rates;
   for (double r : k.rates) rates += fmt::format("{}{:g}", rates.empty() ? "" : ", ", r);
+  const auto [inertia_rate, slowest] = inertia_and_slowest_rate(c);
+  const bool scaled = inertia_rate > slowest && k.rates.size() > 1;
+  const std::string rate_note =
+      scaled ? fmt::format("the rows slower than {:g} 1/s take the skeleton inertia of {:g} 1/s (mass scaling, "
+                           "`numerics.inertia_strain_rate`), the fluid each row's own rate",
+                           inertia_rate, inertia_rate)
+             : std::string("each row at its own nominal rate");
   c.md << fmt::format(
-      "{} runs: strain rates {} 1/s (each row at its own nominal rate), {} values of A_fluid from {:.3g} to {:.3g} Pa; "
+      "{} runs: strain rates {} 1/s ({}), {} values of A_fluid from {:.3g} to {:.3g} Pa; "
       "W = {:g} mm at W/d = {:.0f}; σc = {:.4g} MPa, eq. 11's σmin = {:.4g} MPa (outcome `sigma_min_eq11_Pa`).\n\n",
-      c.table.rows.size(), rates, k.A.size(), k.A.front(), k.A.back(), W * 1e3, W / d, sc / 1e6, eq11 / 1e6);
+      c.table.rows.size(), rates, rate_note, k.A.size(), k.A.front(), k.A.back(), W * 1e3, W / d, sc / 1e6,
+      eq11 / 1e6);
+  if (scaled)
+    c.md << "With mass scaling, a row at a slower rate is the inertia-rate run in stretched time: the rows agree by "
+            "construction (to rounding), and their spread below is no test of quasi-staticity or of the rate "
+            "collapse. That test is a study whose rows have physical inertia (e.g. the quick Fig. 1 studies) and "
+            "the rate-halving check of docs/benchmarks.md.\n\n";
+  c.summary["fig1"]["inertia_strain_rate"] = inertia_rate;
 
   // eq. 13 on the peak and on the first failure
   struct Fit {
@@ -214,7 +242,9 @@ void fig1_write(ReportContext& c) {
       fmt::format("{:+.2f}; {:+.2f} decades", transition_decades(pP.value) - transition_decades(kPaperP),
                   transition_decades(pF.value) - transition_decades(kPaperP)));
   if (k.rates.size() > 1)
-    row("rows at different rates: largest spread (max − min)/mean at equal A", "one curve",
+    row(scaled ? "rows at different rates: largest spread (by construction: mass scaling)"
+               : "rows at different rates: largest spread (max − min)/mean at equal A",
+        "one curve",
         fmt::format("{:.3f} % (A = {:.3g} Pa)", 100 * worst_peak, worst_peak_A),
         fmt::format("{:.3f} % (A = {:.3g} Pa)", 100 * worst_first, worst_first_A), "—");
   row(fmt::format("undrained end, A = {:.3g} Pa (MPa, mean over rates)", k.A.back()),
@@ -286,7 +316,9 @@ void fig1_write(ReportContext& c) {
   // which curve is the paper's sigma_comp: the one with p nearer 1.8 and the rows at different rates on one curve
   {
     const double dp_peak = std::abs(pP.value / kPaperP - 1), dp_first = std::abs(pF.value / kPaperP - 1);
-    const bool p_first = dp_first < dp_peak, spread_first = worst_first < worst_peak || k.rates.size() < 2;
+    // with mass scaling the rows agree by construction: only p decides
+    const bool p_first = dp_first < dp_peak,
+               spread_first = scaled ? p_first : (worst_first < worst_peak || k.rates.size() < 2);
     c.md << fmt::format(
         "**Which curve is the paper's σcomp.** The paper's curve has p ≈ 1.8 and one curve for all rates. "
         "p: {} on the peak, {} on the first failure ({} and {} from 1.8){}. ",

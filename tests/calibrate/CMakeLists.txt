@@ -6,6 +6,6 @@ if(HCA_CALIB_PYTHON)
     add_test(NAME calibrate_${t} COMMAND ${HCA_CALIB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
     set_tests_properties(calibrate_${t} PROPERTIES
       ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-      TIMEOUT 180 LABELS calibrate)
+      TIMEOUT 180 LABELS "calibrate;study")
   endforeach()
 endif()

@@ -10,6 +10,7 @@ changed wet plastic results), and a run id hashes it; the study's rows are match
 
 Exempt, with the reason:
   * wall_s, element_steps_per_s: machine timing;
+  * fluid_mass_balance_error: zero to rounding; checked to stay below 1e-12, not digit for digit;
   * implicit_filtration_iterations: solver work, not a result (the implicit filtration's CG is
     preconditioned by a kept Cholesky factorization since the golden files were written: about
     20x fewer iterations to the same tolerance);
@@ -73,6 +74,11 @@ def same(a, b, what):
         return
     if math.isnan(b) or math.isnan(a):
         check(math.isnan(a) and math.isnan(b), f"{what}: {a} == golden {b}")
+        return
+    if what.endswith("fluid_mass_balance_error"):
+        # zero to rounding: both must stay at rounding level (|e| < 1e-12), not equal in their
+        # last digits (the implicit solver's path changes them: 1.45e-14 became 1.59e-14)
+        check(abs(a) < 1e-12 and abs(b) < 1e-12, f"{what}: {a!r} (golden {b!r}) at rounding level")
         return
     scale = max(abs(b), 1e-300)
     rel = abs(a - b) / scale
