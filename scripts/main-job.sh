@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 if [[ -n "${HCA_BIN:-}" ]]; then HCA=$HCA_BIN; else bash scripts/build.sh; HCA=./build/app/hca; fi  # HCA_BIN: skip the build
 STUDY=studies/fig1a-quick.toml
 OUT=results/fig1a-quick
-if [[ "${HCA_RESUME:-0}" != 1 ]]; then rm -rf "$OUT"; fi
+if [[ "${HCA_RESUME:-0}" != 1 ]]; then rm -f "$OUT"/study.sqlite*; fi  # the store only: README.md stays
 
 t0=$(date +%s.%N)
 $HCA sweep "$STUDY" --jobs 2
