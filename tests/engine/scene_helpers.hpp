@@ -29,6 +29,17 @@ inline Scene scene_of(std::initializer_list<std::string> sets) {
   return resolve_scene(p);
 }
 
+// The wet base scene of the paper (parameters.md), W = 10 mm at W/d = 20, 25 1/s, with extra settings.
+inline Scene wet_scene(std::initializer_list<std::string> extra) {
+  ParamSet p;
+  p.file = "<test>";
+  p.mark_table("fluid");
+  for (const char* s : {"sample.width=0.01", "sample.element_size=0.0005", "loading.strain_rate=25"})
+    apply_override(p, s, "<test>");
+  for (const auto& s : extra) apply_override(p, s, "<test>");
+  return resolve_scene(p);
+}
+
 // Runs until the axial strain (loading sense) reaches `strain`; returns (strain, stress) samples.
 struct Curve {
   std::vector<double> strain, stress, lateral;

@@ -15,16 +15,7 @@ using namespace hca;
 
 namespace {
 
-// The wet base scene of the paper (parameters.md), W = 10 mm, with extra settings.
-Scene wet(std::initializer_list<std::string> extra) {
-  ParamSet p;
-  p.file = "<test>";
-  p.mark_table("fluid");
-  for (const char* s : {"sample.width=0.01", "sample.element_size=0.0005", "loading.strain_rate=25"})
-    apply_override(p, s, "<test>");
-  for (const auto& s : extra) apply_override(p, s, "<test>");
-  return resolve_scene(p);
-}
+Scene wet(std::initializer_list<std::string> extra) { return test::wet_scene(extra); }
 
 // The element law of the base material in plane strain (K_eff = K, beta_eff = 1).
 law::PoreFluidElement base_law(const Material& m, bool biot_rule) {

@@ -13,16 +13,7 @@ using namespace hca;
 
 namespace {
 
-// The wet base scene (parameters.md), W = 10 mm at W/d = 20, with extra settings.
-Scene wet(std::initializer_list<std::string> extra) {
-  ParamSet p;
-  p.file = "<test>";
-  p.mark_table("fluid");
-  for (const char* s : {"sample.width=0.01", "sample.element_size=0.0005", "loading.strain_rate=25"})
-    apply_override(p, s, "<test>");
-  for (const auto& s : extra) apply_override(p, s, "<test>");
-  return resolve_scene(p);
-}
+Scene wet(std::initializer_list<std::string> extra) { return test::wet_scene(extra); }
 
 double outcome(const RunResult& r, const char* key) {
   EXPECT_EQ(r.status, "ok") << r.message;
