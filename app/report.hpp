@@ -3,7 +3,8 @@
 // the figures (PNG + SVG), the fitted parameters with errors and a comparison with the paper.
 // A report is a list of sections, one per study kind that the stored runs show (a Fig. 1 panel:
 // strength against A_fluid at several rates; the post-failure contact laws; the Fig. 2 collapse
-// across materials). A new kind (e.g. the shear studies) adds a Section to report_sections().
+// across materials; the shear Figs. 4, 5/6 and 7, app/report_shear.hpp). A new kind adds a Section
+// to report_sections().
 #include <functional>
 #include <map>
 #include <ostream>

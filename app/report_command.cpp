@@ -168,7 +168,7 @@ void write_report(const std::string& study) {
   }
   if (written == 0)
     c.md << "No section of the report applies to these runs (known kinds: a Fig. 1 panel of strength against "
-            "A_fluid, the post-failure contact laws, the Fig. 2 collapse across materials).\n";
+            "A_fluid, the post-failure contact laws, the Fig. 2 collapse across materials, the shear Figs. 4, 5 and 7).\n";
   c.summary["figures"] = c.figures;
   const fs::path md = fs::path(c.out_dir) / "report.md", js = fs::path(c.out_dir) / "report.json";
   {

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "app/report.hpp"
+#include "app/report_shear.hpp"
 #include "fit/c_solid_form.hpp"
 #include "sweep/store.hpp"
 #include "fit/error.hpp"
@@ -664,6 +665,9 @@ std::vector<ReportSection> report_sections() {
       {"fig1", fig1_applies, fig1_write},
       {"post_failure", post_failure_applies, post_failure_write},
       {"fig2", collapse_applies, collapse_write},
+      {"fig4", fig4_applies, fig4_write},  // the shear sections: app/report_shear.cpp
+      {"fig5", fig5_applies, fig5_write},
+      {"fig7", fig7_applies, fig7_write},
   };
 }
 

@@ -66,6 +66,7 @@ FitResult make_result(const std::string& law, const Problem& pb, const Solution&
     r.constrained = s.constrained;
     r.warnings = s.warnings;
     r.bootstrap_n = s.bootstrap_n;
+    r.bootstrap_theta = s.bootstrap_theta;
     r.y = pb.y;
     r.yfit = s.yhat;
     r.residuals = s.residuals;

@@ -61,6 +61,7 @@ struct FitResult {
     bool constrained = true;
     std::vector<std::string> warnings;
     int bootstrap_n = 0;
+    std::vector<std::vector<double>> bootstrap_theta;  ///< each replicate's parameters (order of params)
     std::vector<double> x, y, yfit, residuals;     ///< the points used (residuals = y - yfit)
     std::vector<std::size_t> rows;                  ///< table row of each point
     [[nodiscard]] const ParamResult& param(const std::string& name) const;  ///< throws FitError

@@ -416,7 +416,12 @@ Solution solve(const Problem& pb, const SolveOptions& opt) {
             for (std::size_t i = 0; i < n; ++i) ctx.sw[i] = sw0[i] * std::sqrt(mult[i]);
             const Polish q = polish(ctx, ub);
             if (!std::isfinite(q.chi2)) { ++s.bootstrap_failed; continue; }
-            for (std::size_t k = 0; k < p; ++k) samples[k].push_back(c.to_theta(k, q.u[k]));
+            std::vector<double> theta = s.theta;
+            for (std::size_t k = 0; k < p; ++k) {
+                samples[k].push_back(c.to_theta(k, q.u[k]));
+                theta[c.idx[k]] = samples[k].back();
+            }
+            s.bootstrap_theta.push_back(std::move(theta));
         }
         ctx.sw = sw0;
         s.bootstrap_n = opt.bootstrap - s.bootstrap_failed;

@@ -77,6 +77,7 @@ struct Solution {
     double global_chi2 = 0.0;
     int bootstrap_n = 0, bootstrap_failed = 0;
     std::vector<BootstrapParam> bootstrap;  ///< per parameter (full vector); empty if none
+    std::vector<std::vector<double>> bootstrap_theta;  ///< each replicate's full natural vector (derived quantities)
     bool constrained = true;
     std::vector<std::string> warnings;
 };

@@ -171,44 +171,8 @@ TEST(Shear, InterfaceUniaxialDiagramYieldsAtFourFifthsOfSigmaCAndFailsAtSigmaC) 
   EXPECT_NEAR(peak / sc, 1.0, 0.01);
 }
 
-// Fig. 4 (k = 0, biot rule, b = 1, h = 2 GPa): tau_c against sigma_N has a brittle plateau (the
-// layer reaches sigma_c before it yields: tau_c rises by 10% from 2 to 10 MPa) and a plastic
-// branch rising with sigma_N (dilatancy strengthening: +60% and more from 10 to 41.7 MPa), and
-// every run ends in fracture. Measured (docs/model.md): 20.81, 22.86, 28.16, 46.59, 80.64 MPa.
-TEST(Shear, UndrainedStrengthHasABrittleAndAPlasticBranch) {
-  const double sigma_N[] = {2e6, 10e6, 20e6, 41.7e6, 80e6};
-  double tau[5];
-  for (int k = 0; k < 5; ++k) {
-    const auto r = run_scene(shear_scene({"loading.normal_stress=" + std::to_string(sigma_N[k]),
-                                          "run.max_strain=0.05"}, true));
-    ASSERT_EQ(r.status, "ok") << "sigma_N = " << sigma_N[k] << ": " << r.message;
-    tau[k] = r.outcomes["strength_Pa"].get<double>();
-  }
-  EXPECT_LT(tau[1] / tau[0], 1.15);  // plateau
-  EXPECT_GT(tau[2], 1.15 * tau[1]);  // the plastic branch begins
-  EXPECT_GT(tau[3], 1.5 * tau[2]);
-  EXPECT_GT(tau[4], 1.5 * tau[3]);
-}
-
-// Two shear rates 4x apart at the same A' = eta eps_dot L^2/(4k) = 200 MPa (where tau_c depends
-// on A': 37.8 MPa against 46.6 MPa undrained) give the same tau_c within 1% (measured 0.6%; the
-// first failure 0.1%).
-TEST(Shear, TwoRatesAtTheSameAPrimeGiveTheSameStrength) {
-  double tau[2];
-  const double rates[2] = {50, 12.5};
-  for (int k = 0; k < 2; ++k) {
-    const double perm = 1e-3 * rates[k] * 0.01 * 0.01 / (4 * 200e6);
-    const auto r = run_scene(shear_scene({"loading.strain_rate=" + std::to_string(rates[k]),
-                                          "fluid.viscosity=1e-3",
-                                          fmt::format("solid.permeability={}", perm)}));
-    ASSERT_EQ(r.status, "ok") << r.message;
-    EXPECT_NEAR(r.outcomes["a_fluid_shear_Pa"].get<double>() / 200e6, 1.0, 1e-9);
-    tau[k] = r.outcomes["strength_Pa"].get<double>();
-  }
-  std::printf("A' = 200 MPa: tau_c %.4f MPa at 50 1/s, %.4f MPa at 12.5 1/s\n", tau[0] / 1e6,
-              tau[1] / 1e6);
-  EXPECT_NEAR(tau[0] / tau[1], 1.0, 0.01);
-}
+// Fig. 4's two branches and the rate collapse at equal A' (two rates 4x apart) are tested on the
+// quick shear studies end to end: tests/study/test_shear_quick.py (ctest study_shear_quick).
 
 // Filtration stability under the "stress" rule in plane strain, where its fixed-strain feedback is
 // strongest (g = 0.74, model.md 11b item 13): the explicit sub-steps are sized by (1 - g) x bound

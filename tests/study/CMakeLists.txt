@@ -22,6 +22,14 @@ if(HCA_STUDY_PYTHON)
       TIMEOUT 300 LABELS study)
   endforeach()
 endif()
+# Figs. 4, 5 and 7 (the shear scene): the quick studies fig4-quick, fig5-quick and fig7-quick end to
+# end, with `hca report` (~45 s on 2 cores).
+if(HCA_STUDY_PYTHON)
+  add_test(NAME study_shear_quick COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shear_quick.py)
+  set_tests_properties(study_shear_quick PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300 LABELS study)
+endif()
 # The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
 if(HCA_STUDY_PYTHON)
   add_test(NAME golden_uniaxial

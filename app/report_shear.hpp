@@ -1,0 +1,91 @@
+#pragma once
+// Shared pieces of the shear sections of `hca report` (app/report_shear.cpp: Fig. 4 and Fig. 5/6;
+// app/report_shear_fig7.cpp: Fig. 7): the stored runs of a shear study as rows with their curve
+// keys, eq. 15 fits with bootstrap replicates and the identifiability rule, and the continuum limit
+// of ../shared/spec/model.md sec. 11c.
+#include <string>
+#include <vector>
+
+#include "app/report.hpp"
+#include "fit/fit_law.hpp"
+
+namespace hca::cli::shear {
+
+// One stored run of the shear scene (status ok), with the resolved scene values the report needs.
+struct Row {
+  std::size_t table_row = 0;  // row of ReportContext::table
+  long long point = 0;
+  std::string run_id;
+  double sigma_n_Pa = 0, rate_1_s = 0;
+  double a_prime_Pa = 0;          // A' = eta eps_dot L^2 / (4 k); NaN for k = 0
+  bool undrained = false;         // k = 0: the impermeable limit
+  double width_fraction = 0;      // L0/L = layer rows / row spacings (rounded as the engine does)
+  int layer_rows = 0, spacings = 0;
+  double height_m = 0;            // L
+  std::string boundary;           // fluid boundary of the surfaces: "impermeable" or "held"
+  double hardening_Pa = 0, b = 0;
+  std::string rule;               // fluid.pore_volume_rule
+  double tau_Pa = 0, first_Pa = 0, strain_at_peak = 0, layer_pressure_Pa = 0;
+};
+
+bool is_shear_study(const ReportContext& c);
+std::vector<Row> rows_of(const ReportContext& c);
+
+// The distinct values of a member over rows (sorted, to 1e-9 relative).
+std::vector<double> levels(const std::vector<Row>& rows, double Row::*member);
+bool same(double a, double b);
+
+// A curve: rows of equal (sigma_N, L0/L, boundary, rate) with k > 0, sorted by A', and the
+// undrained run of the same keys (nullptr when the study has none).
+struct Curve {
+  double sigma_n_Pa = 0, rate_1_s = 0, width_fraction = 0;
+  std::string boundary;
+  std::vector<const Row*> points;
+  const Row* undrained = nullptr;
+  std::string label() const;
+};
+std::vector<Curve> curves_of(const std::vector<Row>& rows);
+
+// Eq. 15 on one curve (all six parameters, bootstrap replicates) and, where the data cannot identify
+// the exp term, the reduced fit with tau2 = 0 (eq. 13's shape). Derived: the limits tau0 + tau1
+// (A' -> infinity) and tau0 + tau2 (A' -> 0), A'_crit (an interior minimum of the fitted law, NaN
+// when it has none) with bootstrap errors.
+struct Derived {
+  double value = 0, error = 0, lo95 = 0, hi95 = 0;  // error: std. dev. over the replicates
+  bool identified = false;
+};
+struct Eq15 {
+  fit::FitResult full, reduced;
+  bool has_reduced = false;
+  std::vector<std::string> identified, unidentified;  // of the full fit's six parameters
+  Derived high, low, crit;                            // tau0 + tau1, tau0 + tau2, A'_crit
+  Derived c1, p, c2;                                  // from the fit used for the dependence table
+  std::string used;                                   // "eq. 15" or "eq. 15, tau2 = 0"
+};
+Eq15 fit_eq15(const ReportContext& c, const Curve& curve, int bootstrap);
+// The fitted law at A' (the full fit).
+std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a_prime);
+// Markdown: the six parameters with errors and bootstrap intervals, and which are identified.
+std::string eq15_table(const Eq15& f);
+std::string identifiability_rule();
+
+// Log-spaced grid from lo to hi (n points).
+std::vector<double> log_grid(double lo, double hi, int n);
+// tau_c of the continuum limit (model.md 11c items 16-18, h = 2 GPa, biot rule, b = 1) at sigma_N
+// (Fig. 4, k = 0) or at A' (Fig. 5a, sigma_N = 41.7 MPa, L0/L = 0.052); NaN where it gives none.
+struct ContinuumPoint {
+  double x, tau_Pa;
+};
+const std::vector<ContinuumPoint>& continuum_fig4();
+const std::vector<ContinuumPoint>& continuum_fig5();
+
+}  // namespace hca::cli::shear
+
+namespace hca::cli {
+bool fig4_applies(const ReportContext& c);
+void fig4_write(ReportContext& c);
+bool fig5_applies(const ReportContext& c);
+void fig5_write(ReportContext& c);
+bool fig7_applies(const ReportContext& c);
+void fig7_write(ReportContext& c);
+}  // namespace hca::cli

@@ -1,0 +1,264 @@
+"""The data behind Figs. 4, 5 and 7 (the shear scene, docs/model.md "The shear scene"): the quick
+studies studies/fig4-quick.toml, fig5-quick.toml and fig7-quick.toml end to end.
+
+Each study is swept into its own store (`hca sweep studies/<s>.toml --jobs 2 --db <tmp>/<s>/study.sqlite`,
+every run 'ok'), then `hca report` on the store must exit 0 and write report.md and report.json
+beside it, report.json's "sections" naming fig4, fig5 or fig7. The figures' data are then checked
+from the store, independently of the report:
+
+  * Fig. 4 (tau_c against sigma_N, k = 0): a two-segment least-squares fit (every split with at
+    least 2 points a side, the lowest SSE) finds a brittle and a plastic branch; the plastic one is
+    more than twice as steep as the brittle one, the brittle one rises, and tau_c rises strictly
+    along the plastic branch;
+  * Fig. 5a (tau_c against A' at sigma_N = 41.7 MPa, 50 and 12.5 1/s; the undrained = 1 rows, the
+    k = 0 limit, are not on the curve): either an interior minimum of the rate-averaged curve
+    deeper than three times the spread between the two rates at equal A', or none, and then tau_c
+    at the smallest A' below that at the largest by more than three times the spread (the monotone
+    fall of the continuum limit as A' decreases, model.md 11c item 18);
+  * Fig. 5b: at the peak, the layer's pore pressure (the profile 'peak' averaged over the layer's
+    rows, and the outcome pore_pressure_centre_at_peak_Pa) is lower at the largest A' than at the
+    smallest (50 1/s). The outcome layer_pore_pressure_Pa is the layer's at the end of stage 1
+    (the pre-load, before shear: 16.58 MPa at every A'), so it is printed, not compared;
+  * Fig. 7 (tau_c / tau_c(k = 0) for sigma_N = 20, 41.7, 65 MPa): the normal stresses differ at
+    the smallest A' by more than three times the rate spread, and agree within 5 % at A' = 1e5 MPa.
+
+Development aid: HCA_SHEAR_SKIP_REPORT=1 skips the `hca report` step (for a run while the report's
+shear sections are not written yet); by default it runs. The stores take about 45 s on 2 cores.
+
+Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN = the hca binary.
+"""
+import json
+import os
+import sqlite3
+import sys
+
+from study_util import ROOT, check, finish, run, workdir
+
+STUDIES = {"fig4-quick": "fig4", "fig5-quick": "fig5", "fig7-quick": "fig7"}
+SKIP_REPORT = os.environ.get("HCA_SHEAR_SKIP_REPORT", "") not in ("", "0")
+
+# The rate collapse at equal A' (the gtest it replaces asked 1 % at A' = 200 MPa; measured here
+# 0.56-0.96 % over A' = 2 MPa ... 2e5 MPa, the largest at 2e5 MPa).
+RATE_COLLAPSE = 0.012
+# The issue's criteria: a Fig. 5a minimum is real when it is "deeper than three times the spread
+# between the two rates at equal A'"; the same factor of 3 over the rate spread (the noise floor of
+# these runs) is used for Fig. 5a's fall to small A' and for Fig. 7's separation of sigma_N at small A'.
+NOISE_FACTOR = 3.0
+# Fig. 7: the normalised curves "agree within 5% at A' = 1e5 MPa" (the issue's criterion).
+FIG7_AGREE = 0.05
+# Fig. 7: a floor for the rate spread, so the factor above still demands a separation when the two
+# rates happen to agree to the last digit (1e-4 of the normalised tau_c, well below the ~0.2 %
+# scatter of the peak between rates, docs/model.md "Rate").
+SPREAD_FLOOR = 1e-4
+# Fig. 4: the plastic branch must be clearly steeper than the brittle one, not merely steeper: a
+# factor 2 (measured in fig4-quick: 0.27 on the brittle branch, 0.88 on the plastic, ratio 3.3).
+FIG4_SLOPE_RATIO = 2.0
+# Fig. 5b: the layer's rows, |y - centre| < 0.4 mm: the 3 centre rows at 48 row spacings (row
+# spacing 0.208 mm, so the next rows at 0.416 mm are outside).
+LAYER_HALF = 0.0004
+LAYER_ROWS = 3
+
+
+def results(db):
+    """The results view as a list of dicts, ordered by point."""
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    cur = con.execute("SELECT * FROM results ORDER BY point")
+    names = [d[0] for d in cur.description]
+    out = [dict(zip(names, r)) for r in cur.fetchall()]
+    con.close()
+    return out
+
+
+def need(rs, cols, study):
+    missing = [c for c in cols if rs and c not in rs[0]]
+    if not rs or missing:
+        sys.exit(f"{study}: the results view lacks {missing or 'rows'}")
+
+
+def profile(db, run_id, label):
+    """(position, pore_pressure) of one profile, by position."""
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    out = con.execute("SELECT position, pore_pressure FROM profiles WHERE run_id = ? AND label = ? "
+                      "ORDER BY position", (run_id, label)).fetchall()
+    con.close()
+    return out
+
+
+def line_fit(xs, ys):
+    """Least-squares line: (slope, intercept, SSE)."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    a = my - b * mx
+    return b, a, sum((y - a - b * x) ** 2 for x, y in zip(xs, ys))
+
+
+def hinge(xs, ys):
+    """The two-segment fit of sorted points: (split index, lower fit, upper fit), lowest total SSE."""
+    best = None
+    for k in range(2, len(xs) - 1):
+        lo, hi = line_fit(xs[:k], ys[:k]), line_fit(xs[k:], ys[k:])
+        if best is None or lo[2] + hi[2] < best[1][2] + best[2][2]:
+            best = (k, lo, hi)
+    return best
+
+
+def sweep_and_report(work, study):
+    out = os.path.join(work, study)
+    os.makedirs(out)
+    db = os.path.join(out, "study.sqlite")
+    run(["sweep", os.path.join("studies", f"{study}.toml"), "--jobs", "2", "--db", db], ROOT, f"sweep {study}")
+    rs = results(db)
+    bad = [(r["run_id"], r["status"], r.get("message")) for r in rs if r["status"] != "ok"]
+    check(bool(rs) and not bad, f"{study}: all {len(rs)} runs ok" + (f" (not ok: {bad})" if bad else ""))
+    if SKIP_REPORT:
+        print(f"      {study}: report step skipped (HCA_SHEAR_SKIP_REPORT)")
+        return db, rs
+    run(["report", db], ROOT, f"report {study}")
+    check(os.path.exists(os.path.join(out, "report.md")), f"{study}: report.md written beside the store")
+    jpath = os.path.join(out, "report.json")
+    if check(os.path.exists(jpath), f"{study}: report.json written beside the store"):
+        sections = json.load(open(jpath)).get("sections")
+        check(isinstance(sections, list) and STUDIES[study] in sections,
+              f"{study}: report.json's sections {sections} name {STUDIES[study]}")
+    return db, rs
+
+
+def fig4(rs):
+    need(rs, ["loading.normal_stress", "strength_Pa", "a_fluid_shear_Pa"], "fig4-quick")
+    check(all(r["a_fluid_shear_Pa"] is None for r in rs), "fig4: every run k = 0 (a_fluid_shear_Pa NULL)")
+    pts = sorted((r["loading.normal_stress"], r["strength_Pa"]) for r in rs)
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    for x, y in pts:
+        print(f"      sigma_N {x / 1e6:6.1f} MPa  tau_c {y / 1e6:7.3f} MPa")
+    k, lo, hi = hinge(xs, ys)
+    cross = (hi[1] - lo[1]) / (lo[0] - hi[0]) if lo[0] != hi[0] else float("nan")
+    print(f"      hinge: split between sigma_N {xs[k - 1] / 1e6:g} and {xs[k] / 1e6:g} MPa (lines cross at "
+          f"{cross / 1e6:.2f} MPa); slope brittle {lo[0]:.4f}, plastic {hi[0]:.4f} "
+          f"(ratio {hi[0] / lo[0] if lo[0] else float('inf'):.2f}); SSE {(lo[2] + hi[2]) / 1e12:.4g} MPa^2")
+    check(lo[0] > 0, f"fig4: tau_c rises along the brittle branch (slope {lo[0]:.4f})")
+    check(hi[0] > FIG4_SLOPE_RATIO * lo[0], f"fig4: the plastic branch's slope {hi[0]:.4f} > {FIG4_SLOPE_RATIO:g} x "
+          f"the brittle one's {lo[0]:.4f}")
+    up = ys[k:]
+    check(all(b > a for a, b in zip(up, up[1:])), "fig4: tau_c strictly increasing along the plastic branch: "
+          + ", ".join(f"{y / 1e6:.3f}" for y in up) + " MPa")
+
+
+def fig5(db, rs):
+    need(rs, ["loading.strain_rate", "a_shear", "undrained", "strength_Pa", "layer_pore_pressure_Pa",
+              "pore_pressure_centre_at_peak_Pa"], "fig5-quick")
+    if "loading.normal_stress" in rs[0]:
+        rs = [r for r in rs if abs(r["loading.normal_stress"] - 41.7e6) < 1.0]
+    rates = sorted({r["loading.strain_rate"] for r in rs}, reverse=True)
+    check(rates == [50.0, 12.5], f"fig5: the rates are 50 and 12.5 1/s ({rates})")
+    curve = {(r["loading.strain_rate"], r["a_shear"]): r for r in rs if not r["undrained"]}
+    und = {r["loading.strain_rate"]: r for r in rs if r["undrained"]}
+    a_vals = sorted({a for _, a in curve})
+    for a in a_vals:
+        print(f"      A' {a / 1e6:9.4g} MPa  " + "  ".join(
+            f"{rt:g} 1/s: tau_c {curve[(rt, a)]['strength_Pa'] / 1e6:7.3f} MPa" for rt in rates))
+    for rt in rates:
+        if rt in und:
+            print(f"      undrained (k = 0), {rt:g} 1/s: tau_c {und[rt]['strength_Pa'] / 1e6:7.3f} MPa")
+    if not check(all((rt, a) in curve for rt in rates for a in a_vals) and len(a_vals) >= 3,
+                 f"fig5: both rates at each of {len(a_vals)} values of A' (at least 3)"):
+        return
+    # 5a: the spread between rates at equal A', and the rate-averaged curve
+    spreads = {}
+    for a in a_vals:
+        t50, t12 = curve[(50.0, a)]["strength_Pa"], curve[(12.5, a)]["strength_Pa"]
+        spreads[a] = abs(t50 - t12) / ((t50 + t12) / 2)
+    spread = max(spreads.values())
+    print("      rate spread |tau(50) - tau(12.5)| / mean: " + ", ".join(
+        f"{100 * s:.3f} %" for s in spreads.values()) + f"; max {100 * spread:.3f} %")
+    # The rate enters through A' alone (paper sec. 4): two rates 4x apart at equal A' give tau_c within
+    # RATE_COLLAPSE (measured 0.56-0.96 % at this resolution: a steady ~1 % bias of 50 1/s that the
+    # undrained k = 0 runs show too, docs/results.md).
+    check(spread < RATE_COLLAPSE, f"fig5a: tau_c at 50 and 12.5 1/s agree at every A' within "
+          f"{100 * RATE_COLLAPSE:g} % (max {100 * spread:.3f} %)")
+    mean = [sum(curve[(rt, a)]["strength_Pa"] for rt in rates) / len(rates) for a in a_vals]
+    best = None
+    for i in range(1, len(mean) - 1):
+        depth = min(max(mean[:i]), max(mean[i + 1:])) - mean[i]
+        if depth > 0 and (best is None or depth / mean[i] > best[1]):
+            best = (i, depth / mean[i])
+    if best is not None:
+        i, rel = best
+        print(f"      interior minimum at A' = {a_vals[i] / 1e6:g} MPa: depth {100 * rel:.3f} % of tau_c "
+              f"({mean[i] / 1e6:.3f} MPa)")
+        check(rel > NOISE_FACTOR * spread, f"fig5a: the interior minimum's depth {100 * rel:.3f} % > "
+              f"{NOISE_FACTOR:g} x the rate spread {100 * spread:.3f} %")
+    else:
+        fall = (mean[-1] - mean[0]) / ((mean[-1] + mean[0]) / 2)
+        print(f"      no interior minimum; tau_c from the smallest A' ({a_vals[0] / 1e6:g} MPa, {mean[0] / 1e6:.3f} MPa) "
+              f"to the largest ({a_vals[-1] / 1e6:g} MPa, {mean[-1] / 1e6:.3f} MPa): {100 * fall:+.3f} %")
+        check(fall > NOISE_FACTOR * spread, f"fig5a: no interior minimum, and tau_c at the smallest A' is below "
+              f"that at the largest by {100 * fall:.3f} % > {NOISE_FACTOR:g} x the rate spread {100 * spread:.3f} %")
+    # 5b: the layer's pore pressure at the peak, largest against smallest A', 50 1/s
+    layer = {}
+    for a in (a_vals[0], a_vals[-1]):
+        r = curve[(50.0, a)]
+        prof = profile(db, r["run_id"], "peak")
+        if not check(prof, f"fig5b: run at A' = {a / 1e6:g} MPa has the profile 'peak'"):
+            return
+        ys = [p[0] for p in prof]
+        centre = (min(ys) + max(ys)) / 2
+        inside = [p[1] for p in prof if abs(p[0] - centre) < LAYER_HALF]
+        check(len(inside) == LAYER_ROWS, f"fig5b: {len(inside)} profile rows within {LAYER_HALF * 1e3:g} mm of "
+              f"the centre y = {centre * 1e3:.3f} mm (the layer's {LAYER_ROWS})")
+        layer[a] = (sum(inside) / len(inside) if inside else float("nan"), r["pore_pressure_centre_at_peak_Pa"])
+        print(f"      A' {a / 1e6:9.4g} MPa, 50 1/s, at the peak: layer pore pressure from the profile "
+              f"{layer[a][0] / 1e6:.3f} MPa, outcome pore_pressure_centre_at_peak_Pa {layer[a][1] / 1e6:.3f} MPa "
+              f"(layer_pore_pressure_Pa, end of stage 1: {r['layer_pore_pressure_Pa'] / 1e6:.3f} MPa)")
+    lo_a, hi_a = a_vals[0], a_vals[-1]
+    check(layer[hi_a][0] < layer[lo_a][0], f"fig5b: profile: the layer's pore pressure at A' = {hi_a / 1e6:g} MPa "
+          f"({layer[hi_a][0] / 1e6:.3f} MPa) below that at {lo_a / 1e6:g} MPa ({layer[lo_a][0] / 1e6:.3f} MPa)")
+    check(layer[hi_a][1] < layer[lo_a][1], f"fig5b: outcome: pore_pressure_centre_at_peak_Pa at A' = {hi_a / 1e6:g} MPa "
+          f"({layer[hi_a][1] / 1e6:.3f} MPa) below that at {lo_a / 1e6:g} MPa ({layer[lo_a][1] / 1e6:.3f} MPa)")
+
+
+def fig7(rs):
+    need(rs, ["loading.normal_stress", "loading.strain_rate", "a_shear", "undrained", "strength_Pa"], "fig7-quick")
+    und = {(r["loading.normal_stress"], r["loading.strain_rate"]): r["strength_Pa"] for r in rs if r["undrained"]}
+    curves = sorted({(r["loading.normal_stress"], r["loading.strain_rate"]) for r in rs if not r["undrained"]})
+    missing = [c for c in curves if c not in und]
+    if not check(not missing, f"fig7: an undrained run for each curve (sigma_N, rate){f' (missing: {missing})' if missing else ''}"):
+        return
+    norm = {(r["loading.normal_stress"], r["loading.strain_rate"], r["a_shear"]):
+            r["strength_Pa"] / und[(r["loading.normal_stress"], r["loading.strain_rate"])] for r in rs if not r["undrained"]}
+    a_vals = sorted({k[2] for k in norm})
+    for sn, rt in curves:
+        print(f"      sigma_N {sn / 1e6:5.1f} MPa, {rt:5g} 1/s: tau_c(k = 0) {und[(sn, rt)] / 1e6:7.3f} MPa; "
+              + ", ".join(f"A' {a / 1e6:g} MPa: {norm[(sn, rt, a)]:.4f}" for a in a_vals if (sn, rt, a) in norm))
+    want = [(20e6, 50.0), (41.7e6, 12.5), (41.7e6, 50.0), (65e6, 50.0)]
+    if not check(curves == want and all(c + (a,) in norm for c in curves for a in a_vals) and len(a_vals) >= 2,
+                 f"fig7: the 4 curves {want} at each A' {a_vals}"):
+        return
+    spreads = [abs(norm[(41.7e6, 50.0, a)] - norm[(41.7e6, 12.5, a)]) for a in a_vals]
+    spread = max(spreads)
+    floor = max(spread, SPREAD_FLOOR)
+    print("      rate spread at 41.7 MPa |norm(50) - norm(12.5)|: " + ", ".join(
+        f"A' {a / 1e6:g} MPa: {s:.5f}" for a, s in zip(a_vals, spreads)) + f"; max {spread:.5f}")
+    small = [norm[(sn, 50.0, a_vals[0])] for sn in (20e6, 41.7e6, 65e6)]
+    sep = max(small) - min(small)
+    check(sep > NOISE_FACTOR * floor, f"fig7: at A' = {a_vals[0] / 1e6:g} MPa the normalised tau_c of the three "
+          f"sigma_N at 50 1/s differ by {sep:.4f} > {NOISE_FACTOR:g} x the rate spread {floor:.5f}")
+    big = [v for k, v in norm.items() if abs(k[2] - 1e11) < 1.0]
+    if check(len(big) == 4, "fig7: the 4 curves at A' = 1e5 MPa"):
+        agree = max(big) / min(big) - 1
+        check(agree < FIG7_AGREE, f"fig7: at A' = 1e5 MPa the normalised tau_c agree within {100 * FIG7_AGREE:g} % "
+              f"(max/min - 1 = {100 * agree:.3f} %)")
+
+
+def main():
+    work = workdir("shear-quick")
+    stores = {s: sweep_and_report(work, s) for s in STUDIES}
+    fig4(stores["fig4-quick"][1])
+    fig5(*stores["fig5-quick"])
+    fig7(stores["fig7-quick"][1])
+    finish(work)
+
+
+if __name__ == "__main__":
+    main()
