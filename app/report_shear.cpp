@@ -126,182 +126,51 @@ std::vector<Curve> curves_of(const std::vector<Row>& rows) {
   return out;
 }
 
-std::vector<double> log_grid(double lo, double hi, int n) {
-  std::vector<double> g(n);
-  for (int i = 0; i < n; ++i) g[i] = lo * std::pow(hi / lo, double(i) / double(n - 1));
-  return g;
-}
-
 // ------------------------------------------------------------------------------------------------
-// eq. 15
+// eq. 15 (fit/eq15.hpp)
 // ------------------------------------------------------------------------------------------------
 
-namespace {
-
-constexpr std::size_t kTau0 = 0, kTau1 = 1, kTau2 = 2, kC1 = 3, kC2 = 4, kP = 5;  // parameter order (fit/laws.cpp)
-// The identifiability rule (identifiability_rule() says it in words): the 95 % bootstrap interval
-// of a level narrower than kLevelWidth of the data's range, of c1, c2 and A'_crit narrower than a
-// factor kLogWidth, of p narrower than kExponentWidth of p.
-constexpr double kLevelWidth = 0.2, kLogWidth = 10, kExponentWidth = 0.5;
-
-fit::Table table_of(const Curve& k) {
+Eq15 fit_eq15(const Curve& curve, int bootstrap) {
   fit::Table t;
   t.columns = {"a_fluid_shear_Pa", "strength_Pa"};
-  for (const Row* r : k.points) t.rows.push_back({r->a_prime_Pa, r->tau_Pa});
-  t.source = k.label();
-  return t;
+  for (const Row* r : curve.points) t.rows.push_back({r->a_prime_Pa, r->tau_Pa});
+  t.source = curve.label();
+  return fit::fit_eq15(t, bootstrap, curve.undrained ? curve.undrained->tau_Pa : NAN);
 }
 
-double eval15(const std::vector<double>& th, double x) {
-  const double sig = 1.0 / (1.0 + std::pow(th[kC1] * x, -th[kP]));
-  return th[kTau0] + th[kTau1] * sig + th[kTau2] * std::exp(-th[kC2] * x);
-}
+std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a) { return fit::evaluate(f.full, a); }
 
-// An interior minimum of the law over [lo, hi] (log grid): its A', or NaN when the lowest value is
-// at an end of the range or the law is flat there (rises by less than 1e-6 of its level).
-double interior_minimum(const std::vector<double>& th, double lo, double hi) {
-  const auto g = log_grid(lo, hi, 801);
-  std::size_t best = 0;
-  std::vector<double> v(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    v[i] = eval15(th, g[i]);
-    if (v[i] < v[best]) best = i;
-  }
-  if (best == 0 || best + 1 == g.size()) return NAN;
-  const double left = *std::max_element(v.begin(), v.begin() + best), right = *std::max_element(v.begin() + best, v.end());
-  const double rise = std::min(left, right) - v[best];
-  return rise > 1e-6 * std::abs(v[best]) ? g[best] : NAN;
+namespace {
+// One parameter's row: value ± SE, the 95 % bootstrap interval and (optionally) whether identified.
+std::string param_row(const fit::ParamResult& p, const char* identified) {
+  const bool lvl = p.unit == "Pa";
+  const double sc = lvl ? 1e6 : 1.0;
+  const std::string unit = lvl ? " MPa" : (p.unit == "1" ? "" : " " + p.unit);
+  const std::string boot = p.bootstrap && std::isfinite(p.bootstrap->lo)
+                               ? fmt::format("[{:.4g}, {:.4g}]{}", p.bootstrap->lo / sc, p.bootstrap->hi / sc, unit)
+                               : "–";
+  return fmt::format("| {} | {}{}{} | {} |{}\n", p.name, pm(p.value, p.std_error, sc, 4), unit,
+                     p.at_bound ? " (at a bound)" : "", boot, identified ? fmt::format(" {} |", identified) : "");
 }
-
-Derived derive(const fit::FitResult& r, const std::function<double(const std::vector<double>&)>& g, double width_ok,
-               bool log_width) {
-  Derived d;
-  std::vector<double> th;
-  for (const auto& p : r.params) th.push_back(p.value);
-  d.value = g(th);
-  std::vector<double> v;
-  for (const auto& b : r.bootstrap_theta)
-    if (const double x = g(b); std::isfinite(x)) v.push_back(x);
-  if (v.size() >= 10 && std::isfinite(d.value)) {
-    std::sort(v.begin(), v.end());
-    auto pct = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * double(v.size() - 1) + 0.5))]; };
-    d.lo95 = pct(0.025);
-    d.hi95 = pct(0.975);
-    double m = 0, m2 = 0;
-    for (double x : v) m += x;
-    m /= double(v.size());
-    for (double x : v) m2 += (x - m) * (x - m);
-    d.error = std::sqrt(m2 / double(v.size() - 1));
-    // a replicate without the quantity (no interior minimum) counts against it
-    const bool most = double(v.size()) >= 0.95 * double(r.bootstrap_theta.size());
-    d.identified = most && (log_width ? d.hi95 / d.lo95 < width_ok : d.hi95 - d.lo95 < width_ok);
-  } else {
-    d.lo95 = d.hi95 = d.error = NAN;
-  }
-  return d;
-}
-
 }  // namespace
-
-std::string identifiability_rule() {
-  return "A parameter counts as identified when its standard error is finite, it is not at a bound, and its 95 % "
-         "bootstrap interval (case resampling, 200 replicates, one polish each from the best fit) is narrower than "
-         "a fifth of the data's range R for the levels τ0, τ1, τ2 (and the limits τ0 + τ1, τ0 + τ2), than a factor "
-         "10 for c1, c2 and A'_crit, and than half of p for p; A'_crit also needs an interior minimum in at least "
-         "95 % of the replicates.";
-}
-
-Eq15 fit_eq15(const ReportContext&, const Curve& curve, int bootstrap) {
-  Eq15 f;
-  const fit::Table t = table_of(curve);
-  double ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = 0;
-  for (const auto& r : t.rows) {
-    ymin = std::min(ymin, r[1]);
-    ymax = std::max(ymax, r[1]);
-    xmin = std::min(xmin, r[0]);
-    xmax = std::max(xmax, r[0]);
-  }
-  const double R = std::max(ymax - ymin, 1e-9 * std::abs(ymax));
-  fit::FitOptions o;
-  o.bootstrap = bootstrap;
-  f.full = fit::fit_law("shear", t, o);
-  for (const auto& p : f.full.params) {
-    bool ok = std::isfinite(p.std_error) && !p.at_bound && p.bootstrap && std::isfinite(p.bootstrap->lo);
-    if (ok) {
-      const double w = p.bootstrap->hi - p.bootstrap->lo;
-      if (p.name == "c1" || p.name == "c2") ok = p.bootstrap->hi / p.bootstrap->lo < kLogWidth;
-      else if (p.name == "p") ok = w < kExponentWidth * std::abs(p.value);
-      else ok = w < kLevelWidth * R;
-    }
-    (ok ? f.identified : f.unidentified).push_back(p.name);
-  }
-  auto high = [](const std::vector<double>& th) { return th[kTau0] + th[kTau1]; };
-  auto low = [](const std::vector<double>& th) { return th[kTau0] + th[kTau2]; };
-  auto crit = [=](const std::vector<double>& th) { return interior_minimum(th, xmin, xmax); };
-  f.high = derive(f.full, high, kLevelWidth * R, false);
-  f.low = derive(f.full, low, kLevelWidth * R, false);
-  f.crit = derive(f.full, crit, kLogWidth, true);
-  auto has = [&](const char* n) { return std::find(f.identified.begin(), f.identified.end(), n) != f.identified.end(); };
-  const bool exp_term = has("tau2") && has("c2");
-  auto param = [](std::size_t k) { return [k](const std::vector<double>& th) { return th[k]; }; };
-  f.used = "eq. 15";
-  const fit::FitResult* src = &f.full;
-  if (!exp_term) {
-    // the data do not carry the exp term: eq. 15 with tau2 = 0 (c2 then has no effect and is fixed)
-    fit::FitOptions r = o;
-    r.fixed = {{"tau2", 0.0}, {"c2", 1.0 / xmax}};
-    try {
-      f.reduced = fit::fit_law("shear", t, r);
-      f.has_reduced = true;
-      f.used = "eq. 15 with τ2 = 0";
-      src = &f.reduced;
-      f.low = derive(f.reduced, low, kLevelWidth * R, false);
-      f.high = derive(f.reduced, high, kLevelWidth * R, false);
-    } catch (const fit::FitError&) {
-      // too few points for the reduced fit too: the full fit's values stand, flagged unidentified
-    }
-  }
-  f.c1 = derive(*src, param(std::size_t(kC1)), kLogWidth, true);
-  f.p = derive(*src, param(std::size_t(kP)), 0, false);
-  if (std::isfinite(f.p.lo95)) f.p.identified = f.p.hi95 - f.p.lo95 < kExponentWidth * std::abs(f.p.value);
-  f.c2 = derive(f.full, param(std::size_t(kC2)), kLogWidth, true);
-  f.c2.identified = f.c2.identified && exp_term;
-  return f;
-}
-
-std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a) {
-  return fit::evaluate(f.full, a);
-}
 
 std::string eq15_table(const Eq15& f) {
   std::string s = "| parameter | value ± SE | 95 % bootstrap | identified |\n|---|---|---|---|\n";
   for (const auto& p : f.full.params) {
-    const bool lvl = p.unit == "Pa";
-    const double sc = lvl ? 1e6 : 1.0;
-    const std::string unit = lvl ? " MPa" : (p.unit == "1" ? "" : " " + p.unit);
-    const std::string boot = p.bootstrap && std::isfinite(p.bootstrap->lo)
-                                 ? fmt::format("[{:.4g}, {:.4g}]{}", p.bootstrap->lo / sc, p.bootstrap->hi / sc, unit)
-                                 : "–";
     const bool id = std::find(f.identified.begin(), f.identified.end(), p.name) != f.identified.end();
-    s += fmt::format("| {} | {}{}{} | {} | {} |\n", p.name, pm(p.value, p.std_error, sc, 4), unit,
-                     p.at_bound ? " (at a bound)" : "", boot, id ? "yes" : "no");
+    s += param_row(p, id ? "yes" : "no");
   }
   if (!f.has_reduced) return s;
-  s += fmt::format("\nThe data do not carry the exp term; with τ2 = 0 (R² = {:.4f}):\n\n| parameter | value ± SE | 95 % "
-                   "bootstrap |\n|---|---|---|\n", f.reduced.quality.r2);
-  for (const auto& p : f.reduced.params) {
-    if (p.fixed) continue;
-    const bool lvl = p.unit == "Pa";
-    const double sc = lvl ? 1e6 : 1.0;
-    const std::string unit = lvl ? " MPa" : (p.unit == "1" ? "" : " " + p.unit);
-    const std::string boot = p.bootstrap && std::isfinite(p.bootstrap->lo)
-                                 ? fmt::format("[{:.4g}, {:.4g}]{}", p.bootstrap->lo / sc, p.bootstrap->hi / sc, unit)
-                                 : "–";
-    s += fmt::format("| {} | {}{}{} | {} |\n", p.name, pm(p.value, p.std_error, sc, 4), unit,
-                     p.at_bound ? " (at a bound)" : "", boot);
-  }
+  s += f.anchored ? fmt::format("\nThe data do not carry the exp term; with τ2 = 0 and τ0 + τ1 held at the k = 0 run's τc, "
+                                "eq. 15 is eq. 13 with σmin = τ0 + τ1, σmax = τ0 and x0 = 1/c1 (R² = {:.4f}):\n\n",
+                                f.reduced.quality.r2)
+                  : fmt::format("\nThe data do not carry the exp term; with τ2 = 0 (R² = {:.4f}):\n\n", f.reduced.quality.r2);
+  s += "| parameter | value ± SE | 95 % bootstrap |\n|---|---|---|\n";
+  for (const auto& p : f.reduced.params)
+    if (!p.fixed) s += param_row(p, nullptr);
   return s;
 }
+
 
 const std::vector<ContinuumPoint>& continuum_fig4() {
   static const std::vector<ContinuumPoint> v = {{2e6, 20.8e6},  {5e6, 21.6e6},    {10e6, 22.9e6}, {20e6, 28.1e6},
@@ -689,7 +558,7 @@ void fig5_write(ReportContext& c) {
   std::vector<shear::Eq15> fits;
   for (const auto& k : curves) {
     if (k.points.size() < 8) continue;
-    fits.push_back(shear::fit_eq15(c, k, 200));
+    fits.push_back(shear::fit_eq15(k, 200));
     c.summary["fig5"]["fits"][fmt::format("{:g}", k.rate_1_s)] = fit::to_json(fits.back().full);
   }
   c.md << fmt::format(
@@ -701,8 +570,8 @@ void fig5_write(ReportContext& c) {
                             "{:.3f} %): τc falls monotonically, by {:.1f} %, from A' = {:.3g} MPa to {:.3g} MPa and then "
                             "stays level, as the continuum limit of ../shared/spec/model.md sec. 11c item 18 does (its "
                             "values are in the table; they apply at h = 2 GPa, L0/L = 0.052, σN = 41.7 MPa). The "
-                            "resolution ({} row spacings, {} layer rows) and the rate (two rates {:.0f}× apart) are "
-                            "checked: neither brings a minimum.",
+                            "study shows none at its resolution ({} row spacings, {} layer rows) and at each of its rates "
+                            "(the fastest {:.0f}× the slowest); docs/results.md sets the resolutions side by side.",
                             100 * depth, 100 * fall, A.back() / 1e6, A.front() / 1e6, r0.spacings, r0.layer_rows,
                             curves.size() > 1 ? curves.front().rate_1_s / curves.back().rate_1_s : 1.0));
   c.summary["fig5"]["rate_spread"] = spread;
@@ -714,21 +583,25 @@ void fig5_write(ReportContext& c) {
   if (!fits.empty()) {
     c.md << "### Eq. 15 per rate\n\nτc = τ0 + τ1/(1 + (c1 A')^(−p)) + τ2 exp(−c2 A'), fitted by `hca fit` (docs/fit.md) to "
             "each rate's points; errors one standard error. "
-         << shear::identifiability_rule() << "\n\n";
+         << fit::eq15_identifiability_rule() << "\n\n";
     for (std::size_t k = 0, j = 0; k < curves.size(); ++k) {
       if (curves[k].points.size() < 8) continue;
       const auto& f = fits[j++];
       c.md << fmt::format("**{:g} 1/s** (R² = {:.4f}):\n\n{}\n", curves[k].rate_1_s, f.full.quality.r2, shear::eq15_table(f));
       c.md << fmt::format(
-          "Limits ({}): τ0 + τ1 (A' → ∞) = {} MPa against the k = 0 run's {} MPa; τ0 + τ2 (A' → 0) = {} MPa against "
-          "the smallest A's {:.3f} MPa. A'_crit: {}.\n\n",
-          f.used, pm(f.high.value, f.high.error, 1e6),
+          "Limits of the six-parameter fit: τ0 + τ1 (A' → ∞) = {} MPa against the k = 0 run's {} MPa; τ0 + τ2 (A' → 0) = "
+          "{} MPa against the smallest A's {:.3f} MPa. A'_crit: {}.{}\n\n",
+          pm(f.high_full.value, f.high_full.error, 1e6),
           curves[k].undrained ? fmt::format("{:.3f}", curves[k].undrained->tau_Pa / 1e6) : std::string("–"),
-          pm(f.low.value, f.low.error, 1e6), curves[k].points.front()->tau_Pa / 1e6,
+          pm(f.low_full.value, f.low_full.error, 1e6), curves[k].points.front()->tau_Pa / 1e6,
           std::isfinite(f.crit.value) ? fmt::format("{} MPa, 95 % [{:.3g}, {:.3g}]{}", pm(f.crit.value, f.crit.error, 1e6, 3),
                                                    f.crit.lo95 / 1e6, f.crit.hi95 / 1e6,
                                                    f.crit.identified ? "" : " (not identified)")
-                                     : "none (the fitted law has no interior minimum)");
+                                     : "none (the fitted law has no interior minimum)",
+          f.has_reduced ? fmt::format(" From {}: τ0 + τ2 = {} MPa, c1 = {} 1/MPa, p = {}.", f.used,
+                                      pm(f.low.value, f.low.error, 1e6), pm(f.c1.value * 1e6, f.c1.error * 1e6, 1.0, 3),
+                                      pm(f.p.value, f.p.error, 1.0, 3))
+                        : std::string());
       c.summary["fig5"]["a_prime_crit"][fmt::format("{:g}", curves[k].rate_1_s)] =
           {{"value_Pa", f.crit.value}, {"error_Pa", f.crit.error}, {"identified", f.crit.identified}};
       c.summary["fig5"]["unidentified"][fmt::format("{:g}", curves[k].rate_1_s)] = f.unidentified;
@@ -746,7 +619,7 @@ void fig5_write(ReportContext& c) {
       }
       ss.push_back(series(x, y, 1e6, 1e6, fmt::format("{:g} 1/s", curves[k].rate_1_s), k ? "s" : "o", kColors[k]));
       if (k < fits.size() && curves[k].points.size() >= 8) {
-        const auto g = shear::log_grid(A.front(), A.back(), 200);
+        const auto g = fit::log_grid(A.front(), A.back(), 200);
         ss.push_back(series(g, shear::eq15_curve(fits[k], g), 1e6, 1e6, fmt::format("eq. 15, {:g} 1/s", curves[k].rate_1_s),
                             k ? "--" : "-", kColors[k]));
       }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/report.hpp"
+#include "fit/eq15.hpp"
 #include "fit/fit_law.hpp"
 
 namespace hca::cli::shear {
@@ -46,31 +47,13 @@ struct Curve {
 };
 std::vector<Curve> curves_of(const std::vector<Row>& rows);
 
-// Eq. 15 on one curve (all six parameters, bootstrap replicates) and, where the data cannot identify
-// the exp term, the reduced fit with tau2 = 0 (eq. 13's shape). Derived: the limits tau0 + tau1
-// (A' -> infinity) and tau0 + tau2 (A' -> 0), A'_crit (an interior minimum of the fitted law, NaN
-// when it has none) with bootstrap errors.
-struct Derived {
-  double value = 0, error = 0, lo95 = 0, hi95 = 0;  // error: std. dev. over the replicates
-  bool identified = false;
-};
-struct Eq15 {
-  fit::FitResult full, reduced;
-  bool has_reduced = false;
-  std::vector<std::string> identified, unidentified;  // of the full fit's six parameters
-  Derived high, low, crit;                            // tau0 + tau1, tau0 + tau2, A'_crit
-  Derived c1, p, c2;                                  // from the fit used for the dependence table
-  std::string used;                                   // "eq. 15" or "eq. 15, tau2 = 0"
-};
-Eq15 fit_eq15(const ReportContext& c, const Curve& curve, int bootstrap);
-// The fitted law at A' (the full fit).
+// Eq. 15 on one curve (fit/eq15.hpp) and its parameters as a Markdown table.
+using Derived = fit::Derived;
+using Eq15 = fit::Eq15Fit;
+Eq15 fit_eq15(const Curve& curve, int bootstrap);
 std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a_prime);
-// Markdown: the six parameters with errors and bootstrap intervals, and which are identified.
 std::string eq15_table(const Eq15& f);
-std::string identifiability_rule();
 
-// Log-spaced grid from lo to hi (n points).
-std::vector<double> log_grid(double lo, double hi, int n);
 // tau_c of the continuum limit (model.md 11c items 16-18, h = 2 GPa, biot rule, b = 1) at sigma_N
 // (Fig. 4, k = 0) or at A' (Fig. 5a, sigma_N = 41.7 MPa, L0/L = 0.052); NaN where it gives none.
 struct ContinuumPoint {

@@ -215,7 +215,7 @@ void fig7_write(ReportContext& c) {
   // eq. 15 per curve
   std::map<const Curve*, shear::Eq15> fits;
   for (const auto& n : norms)
-    if (n.curve->points.size() >= 8) fits.emplace(n.curve, shear::fit_eq15(c, *n.curve, 200));
+    if (n.curve->points.size() >= 8) fits.emplace(n.curve, shear::fit_eq15(*n.curve, 200));
 
   for (const auto& bnd : boundaries) {
     nlohmann::json ss = nlohmann::json::array();
@@ -232,7 +232,7 @@ void fig7_write(ReportContext& c) {
       if (second) s["mfc"] = "none";
       ss.push_back(s);
       if (const auto it = fits.find(n.curve); it != fits.end() && !second) {
-        const auto g = shear::log_grid(n.a.front(), n.a.back(), 160);
+        const auto g = fit::log_grid(n.a.front(), n.a.back(), 160);
         auto y = shear::eq15_curve(it->second, g);
         nlohmann::json f = {{"x", nlohmann::json::array()}, {"y", nlohmann::json::array()}, {"label", nullptr},
                             {"style", "-"}, {"color", colors[li % 8]}, {"lw", 1.0}};
@@ -267,7 +267,7 @@ void fig7_write(ReportContext& c) {
   }
   // eq. 15 per curve
   c.md << "### Eq. 15 per curve\n\nτc = τ0 + τ1/(1 + (c1 A')^(−p)) + τ2 exp(−c2 A') on each curve's points (absolute τc). "
-       << shear::identifiability_rule()
+       << fit::eq15_identifiability_rule()
        << " Where τ2 or c2 is not identified (no rise at small A' to carry the exp term), the limits, c1 and p come from "
           "the fit with τ2 = 0 (the column `from`).\n\n"
           "| curve | τ0 + τ1 (MPa) | τc(k = 0) | τ0 + τ2 (MPa) | smallest A' τc | c1 (1/MPa) | p | c2 (1/MPa) | A'_crit (MPa) | not identified | from |\n"
@@ -280,7 +280,7 @@ void fig7_write(ReportContext& c) {
     if (it == fits.end()) continue;
     const auto& f = it->second;
     c.md << fmt::format("| {} | {} | {:.3f} | {} | {:.3f} | {} | {} | {} | {} | {} | {} |\n", n.curve->label(),
-                        dv(f.high, 1e6, 4), n.curve->undrained->tau_Pa / 1e6, dv(f.low, 1e6, 4),
+                        f.anchored ? std::string("held at τc(k = 0)") : dv(f.high, 1e6, 4), n.curve->undrained->tau_Pa / 1e6, dv(f.low, 1e6, 4),
                         n.curve->points.front()->tau_Pa / 1e6, dv(f.c1, 1e-6, 3), dv(f.p, 1, 3), dv(f.c2, 1e-6, 3),
                         std::isfinite(f.crit.value) ? dv(f.crit, 1e6, 3) : "none",
                         f.unidentified.empty() ? "–" : fmt::format("{}", fmt::join(f.unidentified, ", ")), f.used);

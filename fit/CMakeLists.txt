@@ -4,6 +4,7 @@ add_library(hca_fit STATIC
   solver.cpp
   laws.cpp
   fit_law.cpp
+  eq15.cpp
   report.cpp
   collapse.cpp
   collapse_report.cpp

@@ -15,6 +15,8 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+# the same figure gives the same SVG (no date, fixed element ids), so a redrawn figure diffs only where it changed
+matplotlib.rcParams["svg.hashsalt"] = "hca"
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -91,8 +93,8 @@ def main(argv):
     ax.text(1.02, 1.0, text, transform=ax.transAxes, fontsize=8, family="monospace", va="top", ha="left",
             bbox={"boxstyle": "round", "fc": "white", "ec": "0.6"},
             color="black" if spec.get("constrained", True) else "darkred")
-    fig.savefig(prefix + ".png", dpi=150, bbox_inches="tight")
-    fig.savefig(prefix + ".svg", bbox_inches="tight")
+    fig.savefig(prefix + ".png", dpi=150, bbox_inches="tight", metadata={"Software": None})
+    fig.savefig(prefix + ".svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(fig)
     return 0
 

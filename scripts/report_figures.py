@@ -19,6 +19,8 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+# the same figure gives the same SVG (no date, fixed element ids), so a redrawn figure diffs only where it changed
+matplotlib.rcParams["svg.hashsalt"] = "hca"
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -75,8 +77,8 @@ def main(argv):
     if spec.get("title"):
         fig.suptitle(spec["title"], fontsize=10)
     fig.tight_layout()
-    fig.savefig(argv[2] + ".png", dpi=130, bbox_inches="tight")
-    fig.savefig(argv[2] + ".svg", bbox_inches="tight")
+    fig.savefig(argv[2] + ".png", dpi=130, bbox_inches="tight", metadata={"Software": None})
+    fig.savefig(argv[2] + ".svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(fig)
     return 0
 
