@@ -247,12 +247,12 @@ void fig7_write(ReportContext& c) {
                     {"x_label", "A' = η ε̇ L²/(4k) [MPa]"},
                     {"y_label", "τc / τc(k = 0)"},
                     {"logx", true},
-                    {"legend_loc", "lower right"},
+                    {"legend_loc", "upper left"},
                     {"hlines", {{{"y", 1.0}, {"label", "k = 0"}}}},
                     {"series", ss}});
   }
   nlohmann::json spec = {{"title", fmt::format("Fig. {} ({}): normalised shear strength{}", panel, c.name,
-                                               fits.empty() ? "" : "; lines: eq. 15 per curve")},
+                                               fits.empty() ? "" : "; lines: eq. 15 per curve (six parameters)")},
                          {"ncols", 2},
                          {"panel_size", {5.6, 4.4}},
                          {"panels", pans}};
@@ -270,7 +270,7 @@ void fig7_write(ReportContext& c) {
        << fit::eq15_identifiability_rule()
        << " Where τ2 or c2 is not identified (no rise at small A' to carry the exp term), the limits, c1 and p come from "
           "the fit with τ2 = 0 (the column `from`).\n\n"
-          "| curve | τ0 + τ1 (MPa) | τc(k = 0) | τ0 + τ2 (MPa) | smallest A' τc | c1 (1/MPa) | p | c2 (1/MPa) | A'_crit (MPa) | not identified | from |\n"
+          "| curve | τ0 + τ1 (MPa) | τc(k = 0) | τ0 + τ2 (MPa) | smallest A' τc | c1 (1/MPa) | p | c2 (1/MPa) | A'_crit (MPa) | not identified (six-parameter fit) | from |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto dv = [](const shear::Derived& d, double sc, int dig) {
     return fmt::format("{}{}", pm(d.value / sc, d.error / sc, 1.0, dig), d.identified ? "" : "*");

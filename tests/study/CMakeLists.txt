@@ -26,9 +26,10 @@ endif()
 # end, with `hca report` (~45 s on 2 cores).
 if(HCA_STUDY_PYTHON)
   add_test(NAME study_shear_quick COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shear_quick.py)
+  # COST: start it early in a fresh tree (no ctest timing history), as the longest study test
   set_tests_properties(study_shear_quick PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS study)
+    TIMEOUT 300 LABELS study COST 200)
 endif()
 # The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
 if(HCA_STUDY_PYTHON)
