@@ -352,7 +352,7 @@ void fig7_write(ReportContext& c) {
   // the two boundary variants, level by level
   if (boundaries.size() == 2) {
     c.md << fmt::format("\n**The two boundary variants** ({} against {}): the difference of each quantity in units of "
-                        "its combined error, level by level (|z| > 2: they differ).\n\n| quantity |",
+                        "its combined error, level by level (|z| > 2: they differ; Δ: the plain difference of a quantity without an error).\n\n| quantity |",
                         boundaries[1], boundaries[0]);
     for (double l : lv) c.md << fmt::format(" {} |", level_text(l));
     c.md << "\n|---|";
@@ -368,9 +368,10 @@ void fig7_write(ReportContext& c) {
           c.md << " – |";
           continue;
         }
-        const double z = (ib->second.first - ia->second.first) /
-                         std::sqrt(ia->second.second * ia->second.second + ib->second.second * ib->second.second);
-        c.md << fmt::format(" {:+.1f} |", z);
+        const double d = ib->second.first - ia->second.first,
+                     e = std::sqrt(ia->second.second * ia->second.second + ib->second.second * ib->second.second);
+        // a quantity without an error (the anchored tau0 + tau1, measured): the difference itself
+        c.md << (e > 0 ? fmt::format(" {:+.1f} |", d / e) : fmt::format(" Δ = {:+.3g} |", d));
       }
       c.md << "\n";
     }
