@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "app/report.hpp"
 #include "fit/eq15.hpp"
 #include "fit/fit_law.hpp"
@@ -61,6 +63,14 @@ struct ContinuumPoint {
 };
 const std::vector<ContinuumPoint>& continuum_fig4();
 const std::vector<ContinuumPoint>& continuum_fig5();
+
+// Figure helpers (scripts/report_figures.py specs): a series scaled by sx, sy; ten colours; the
+// rows of a table; whether the runs share h, b and the pore-volume rule.
+nlohmann::json series(const std::vector<double>& x, const std::vector<double>& y, double sx, double sy,
+                      const std::string& label, const std::string& style, const std::string& color = "");
+extern const char* const kColors[10];
+fit::Table subtable(const fit::Table& t, const std::vector<std::size_t>& rows);
+bool single_rate_scene_settings(const std::vector<Row>& rows);
 
 }  // namespace hca::cli::shear
 
