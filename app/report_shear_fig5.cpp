@@ -128,7 +128,9 @@ void fig5_write(ReportContext& c) {
       imin = i;
     }
   }
-  const bool minimum = depth > 3 * spread && imin > 0;
+  // with one rate there is no spread to judge a dip by: a dip is then named, not called a minimum
+  const bool two_rates = curves.size() > 1;
+  const bool minimum = two_rates && depth > 3 * spread && imin > 0;
   const double fall = (mean.back() - mean.front()) / mean.back();
 
   c.md << "| A' (MPa) |";
@@ -169,19 +171,28 @@ void fig5_write(ReportContext& c) {
     fits.push_back(shear::fit_eq15(k, 200));
     c.summary["fig5"]["fits"][fmt::format("{:g}", k.rate_1_s)] = fit::to_json(fits.back().full);
   }
+  const std::string spread_text =
+      two_rates ? fmt::format("The spread between the rates at equal A' is at most {:.2f} % (at A' = {:.3g} MPa).",
+                              100 * spread, spread_A / 1e6)
+                : std::string("One rate only: no rate-to-rate spread to judge a dip by.");
   c.md << fmt::format(
-      "**Minimum.** The spread between the rates at equal A' is at most {:.2f} % (at A' = {:.3g} MPa). {}\n\n",
-      100 * spread, spread_A / 1e6,
-      minimum ? fmt::format("The mean curve has an interior minimum at A' = {:.3g} MPa, {:.2f} % deep: {:.1f} times that spread.",
+      "**Minimum.** {} {}\n\n", spread_text,
+      !two_rates && depth > 0
+          ? fmt::format("The deepest dip of the curve is {:.3f} % at A' = {:.3g} MPa; whether it is a minimum needs a "
+                        "second rate.", 100 * depth, A[imin] / 1e6)
+      : minimum ? fmt::format("The mean curve has an interior minimum at A' = {:.3g} MPa, {:.2f} % deep: {:.1f} times that spread.",
                             A[imin] / 1e6, 100 * depth, depth / spread)
-              : fmt::format("The curve has no interior minimum deeper than three times that spread (the deepest dip is "
-                            "{:.3f} %): τc falls monotonically, by {:.1f} %, from A' = {:.3g} MPa to {:.3g} MPa and then "
+              : fmt::format("The curve has {}: τc falls monotonically, by {:.1f} %, from A' = {:.3g} MPa to {:.3g} MPa and then "
                             "stays level, as the continuum limit of ../shared/spec/model.md sec. 11c item 18 does (its "
                             "values are in the table; they apply at h = 2 GPa, L0/L = 0.052, σN = 41.7 MPa). The "
-                            "study shows none at its resolution ({} row spacings, {} layer rows) and at each of its rates "
-                            "(the fastest {:.0f}× the slowest); docs/results.md sets the resolutions side by side.",
-                            100 * depth, 100 * fall, A.back() / 1e6, A.front() / 1e6, r0.spacings, r0.layer_rows,
-                            curves.size() > 1 ? curves.front().rate_1_s / curves.back().rate_1_s : 1.0));
+                            "study shows none at its resolution ({} row spacings, {} layer rows) and at {}; docs/results.md "
+                            "sets the resolutions side by side.",
+                            depth > 0 ? fmt::format("no interior minimum deeper than three times that spread (the "
+                                                    "deepest dip is {:.3f} %)", 100 * depth)
+                                      : std::string("no interior minimum and no dip at all"),
+                            100 * fall, A.back() / 1e6, A.front() / 1e6, r0.spacings, r0.layer_rows, two_rates ? fmt::format("each of its rates (the fastest {:.0f}× the slowest)",
+                                                    curves.front().rate_1_s / curves.back().rate_1_s)
+                                      : fmt::format("its one rate, {:g} 1/s", curves.front().rate_1_s)));
   c.summary["fig5"]["rate_spread"] = spread;
   c.summary["fig5"]["interior_minimum"] = minimum;
   c.summary["fig5"]["deepest_dip"] = depth;
@@ -288,8 +299,14 @@ void fig5_write(ReportContext& c) {
           p.prof[f] = q;
     picks.push_back(std::move(p));
   }
-  if (picks.empty() || picks.front().prof[0].y.empty()) {
-    c.md << "No profiles are stored for these runs (set `output.profile_every_strain` to draw Fig. 5b and Fig. 6).\n\n";
+  // every drawn profile within 0.05 of its target fraction of eps_c^min, else none is drawn
+  bool dense = !picks.empty();
+  for (const auto& pk : picks)
+    for (int f = 0; f < 3; ++f)
+      dense = dense && !pk.prof[f].y.empty() && std::abs(pk.prof[f].strain / eps_c - fractions[f]) <= 0.05;
+  if (!dense) {
+    c.md << "Fig. 5b and Fig. 6 are not drawn: the stored profiles do not come within 0.05 ε_c^min of 0.82, 0.89 and "
+            "0.96 ε_c^min (set `output.profile_every_strain`, e.g. 1e-4, to write them densely).\n\n";
     return;
   }
   c.md << fmt::format(
@@ -349,8 +366,10 @@ void fig5_write(ReportContext& c) {
                         fall > 3 * spread ? "yes" : "no", -100 * fall, A.back() / 1e6, A.front() / 1e6);
     c.md << fmt::format("| an interior minimum, then a rise at small A' (region II) | yes, A'_crit ≈ 20 MPa | {} |\n",
                         minimum ? fmt::format("yes: {:.2f} % deep at A' = {:.3g} MPa; A'_crit {}", 100 * depth, A[imin] / 1e6, crit)
-                                : fmt::format("no (deepest dip {:.3f} %, the rate spread {:.2f} %); the continuum limit has none either",
-                                              100 * depth, 100 * spread));
+                        : two_rates ? fmt::format("no (deepest dip {:.3f} %, the rate spread {:.2f} %); the continuum limit has "
+                                                  "none either", 100 * depth, 100 * spread)
+                                    : fmt::format("{} (deepest dip {:.3f} %; one rate); the continuum limit has none",
+                                                  depth > 0 ? "not decided" : "no", 100 * depth));
     c.md << fmt::format("| the layer's pore pressure at large A' | falls to zero | {:.2f} MPa at 0.96 ε_c^min ({:.2f} MPa at small A') |\n\n",
                         p_large / 1e6, p_small / 1e6);
   }
