@@ -1,6 +1,9 @@
 add_executable(hca hca.cpp run_command.cpp params_command.cpp)
 target_include_directories(hca PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hca PRIVATE hca_engine CLI11::CLI11)
+# The command-line and report code is not on any hot path (the engine, fitter and sweep libraries
+# keep -O3): -O1 cuts its Release compile time by about 30 % (fmt's compile-time format checks).
+target_compile_options(hca PRIVATE $<$<CONFIG:Release>:-O1>)
 if(HCA_BUILD_SWEEP)
   target_link_libraries(hca PRIVATE hca_sweep)
   target_compile_definitions(hca PRIVATE HCA_HAVE_SWEEP)

@@ -37,7 +37,7 @@ if(HCA_STUDY_PYTHON)
            COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_golden_uniaxial.py)
   set_tests_properties(golden_uniaxial PROPERTIES
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600 LABELS "study;slow")
+    TIMEOUT 600 LABELS "study;slow" COST 150)  # one of the longest: started early (see study_shear_quick)
 endif()
 # The stability map's quick variant: every run ok within its balances, a named stop or a named
 # failure (docs/stability.md); ~20-40 s on 2 cores.

@@ -20,7 +20,9 @@ from the store, independently of the report:
     smallest (50 1/s). The outcome layer_pore_pressure_Pa is the layer's at the end of stage 1
     (the pre-load, before shear: 16.58 MPa at every A'), so it is printed, not compared;
   * Fig. 7 (tau_c / tau_c(k = 0) for sigma_N = 20, 41.7, 65 MPa): the normal stresses differ at
-    the smallest A' by more than three times the rate spread, and agree within 5 % at A' = 1e5 MPa.
+    the smallest A' by more than three times the rate spread (the 41.7 MPa curve at 12.5 against
+    50 1/s, from fig5-quick, whose runs at A' = 2 MPa and k = 0 are the same scenes), and agree
+    within 5 % at A' = 1e5 MPa.
 
 Development aid: HCA_SHEAR_SKIP_REPORT=1 skips the `hca report` step (for a run while the report's
 shear sections are not written yet); by default it runs. The stores take about 45 s on 2 cores.
@@ -218,34 +220,49 @@ def fig5(db, rs):
           f"({layer[hi_a][1] / 1e6:.3f} MPa) below that at {lo_a / 1e6:g} MPa ({layer[lo_a][1] / 1e6:.3f} MPa)")
 
 
-def fig7(rs):
+def normalised(rs):
+    """(sigma_N, rate, A') -> tau_c / tau_c(k = 0) of the same sigma_N and rate; sigma_N 41.7 MPa where
+    the study does not vary it (fig5-quick)."""
+    sn = lambda r: r.get("loading.normal_stress", 41.7e6)
+    und = {(sn(r), r["loading.strain_rate"]): r["strength_Pa"] for r in rs if r["undrained"]}
+    return und, {(sn(r), r["loading.strain_rate"], r["a_shear"]): r["strength_Pa"] / und[(sn(r), r["loading.strain_rate"])]
+                 for r in rs if not r["undrained"] and (sn(r), r["loading.strain_rate"]) in und}
+
+
+def fig7(rs, rs5):
     need(rs, ["loading.normal_stress", "loading.strain_rate", "a_shear", "undrained", "strength_Pa"], "fig7-quick")
-    und = {(r["loading.normal_stress"], r["loading.strain_rate"]): r["strength_Pa"] for r in rs if r["undrained"]}
+    und, norm = normalised(rs)
     curves = sorted({(r["loading.normal_stress"], r["loading.strain_rate"]) for r in rs if not r["undrained"]})
     missing = [c for c in curves if c not in und]
     if not check(not missing, f"fig7: an undrained run for each curve (sigma_N, rate){f' (missing: {missing})' if missing else ''}"):
         return
-    norm = {(r["loading.normal_stress"], r["loading.strain_rate"], r["a_shear"]):
-            r["strength_Pa"] / und[(r["loading.normal_stress"], r["loading.strain_rate"])] for r in rs if not r["undrained"]}
     a_vals = sorted({k[2] for k in norm})
     for sn, rt in curves:
         print(f"      sigma_N {sn / 1e6:5.1f} MPa, {rt:5g} 1/s: tau_c(k = 0) {und[(sn, rt)] / 1e6:7.3f} MPa; "
               + ", ".join(f"A' {a / 1e6:g} MPa: {norm[(sn, rt, a)]:.4f}" for a in a_vals if (sn, rt, a) in norm))
-    want = [(20e6, 50.0), (41.7e6, 12.5), (41.7e6, 50.0), (65e6, 50.0)]
+    want = [(20e6, 50.0), (41.7e6, 50.0), (65e6, 50.0)]
     if not check(curves == want and all(c + (a,) in norm for c in curves for a in a_vals) and len(a_vals) >= 2,
-                 f"fig7: the 4 curves {want} at each A' {a_vals}"):
+                 f"fig7: the 3 curves {want} at each A' {a_vals}"):
         return
-    spreads = [abs(norm[(41.7e6, 50.0, a)] - norm[(41.7e6, 12.5, a)]) for a in a_vals]
+    # The noise floor: the 41.7 MPa curve at 12.5 against 50 1/s, normalised the same way, from
+    # fig5-quick (its runs at A' = 2 MPa and k = 0 are fig7-quick's scenes at the two rates).
+    _, norm5 = normalised(rs5)
+    a5 = sorted({k[2] for k in norm5 if (41.7e6, 12.5, k[2]) in norm5 and (41.7e6, 50.0, k[2]) in norm5})
+    if not check(a_vals[0] in a5, f"fig7: fig5-quick has both rates at A' = {a_vals[0] / 1e6:g} MPa (the noise floor)"):
+        return
+    check(abs(norm5[(41.7e6, 50.0, a_vals[0])] - norm[(41.7e6, 50.0, a_vals[0])]) < 1e-12,
+          "fig7: fig5-quick's 41.7 MPa, 50 1/s point at the smallest A' is fig7-quick's (same scene)")
+    spreads = [abs(norm5[(41.7e6, 50.0, a)] - norm5[(41.7e6, 12.5, a)]) for a in a5]
     spread = max(spreads)
     floor = max(spread, SPREAD_FLOOR)
-    print("      rate spread at 41.7 MPa |norm(50) - norm(12.5)|: " + ", ".join(
-        f"A' {a / 1e6:g} MPa: {s:.5f}" for a, s in zip(a_vals, spreads)) + f"; max {spread:.5f}")
+    print("      rate spread at 41.7 MPa |norm(50) - norm(12.5)| (fig5-quick): " + ", ".join(
+        f"A' {a / 1e6:g} MPa: {s:.5f}" for a, s in zip(a5, spreads)) + f"; max {spread:.5f}")
     small = [norm[(sn, 50.0, a_vals[0])] for sn in (20e6, 41.7e6, 65e6)]
     sep = max(small) - min(small)
     check(sep > NOISE_FACTOR * floor, f"fig7: at A' = {a_vals[0] / 1e6:g} MPa the normalised tau_c of the three "
           f"sigma_N at 50 1/s differ by {sep:.4f} > {NOISE_FACTOR:g} x the rate spread {floor:.5f}")
     big = [v for k, v in norm.items() if abs(k[2] - 1e11) < 1.0]
-    if check(len(big) == 4, "fig7: the 4 curves at A' = 1e5 MPa"):
+    if check(len(big) == 3, "fig7: the 3 curves at A' = 1e5 MPa"):
         agree = max(big) / min(big) - 1
         check(agree < FIG7_AGREE, f"fig7: at A' = 1e5 MPa the normalised tau_c agree within {100 * FIG7_AGREE:g} % "
               f"(max/min - 1 = {100 * agree:.3f} %)")
@@ -256,7 +273,7 @@ def main():
     stores = {s: sweep_and_report(work, s) for s in STUDIES}
     fig4(stores["fig4-quick"][1])
     fig5(*stores["fig5-quick"])
-    fig7(stores["fig7-quick"][1])
+    fig7(stores["fig7-quick"][1], stores["fig5-quick"][1])
     finish(work)
 
 
