@@ -51,8 +51,6 @@ std::vector<Row> rows_of(const ReportContext& c) {
              first = c.table.column("first_failure_stress_Pa"), eps = c.table.column("strain_at_peak");
   const auto a = c.table.has("a_fluid_shear_Pa") ? c.table.column("a_fluid_shear_Pa")
                                                  : std::vector<double>(point.size(), NAN);
-  const auto lp = c.table.has("layer_pore_pressure_Pa") ? c.table.column("layer_pore_pressure_Pa")
-                                                        : std::vector<double>(point.size(), NAN);
   std::vector<Row> out;
   for (std::size_t i = 0; i < point.size(); ++i) {
     const auto it = scene.find(static_cast<long long>(point[i]));
@@ -80,7 +78,6 @@ std::vector<Row> rows_of(const ReportContext& c) {
     r.tau_Pa = tau[i];
     r.first_Pa = first[i];
     r.strain_at_peak = eps[i];
-    r.layer_pressure_Pa = lp[i];
     out.push_back(r);
   }
   return out;

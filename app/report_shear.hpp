@@ -28,7 +28,7 @@ struct Row {
   std::string boundary;           // fluid boundary of the surfaces: "impermeable" or "held"
   double hardening_Pa = 0, b = 0;
   std::string rule;               // fluid.pore_volume_rule
-  double tau_Pa = 0, first_Pa = 0, strain_at_peak = 0, layer_pressure_Pa = 0;
+  double tau_Pa = 0, first_Pa = 0, strain_at_peak = 0;
 };
 
 bool is_shear_study(const ReportContext& c);

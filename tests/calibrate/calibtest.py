@@ -3,13 +3,12 @@ import csv
 import json
 import os
 import random
-import shutil
 import sqlite3
-import subprocess
 import sys
-import tempfile
 
-HCA = os.environ.get("HCA_BIN", "hca")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "sweep"))
+import sweeptest  # noqa: E402  (hca(), workdir(): the sweep tests' helpers)
+from sweeptest import HCA, hca  # noqa: E402,F401
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 SCENE = os.path.join(DATA, "tiny-wet.toml")
 
@@ -20,18 +19,8 @@ RATES = [50.0, 100.0, 200.0]
 PERMS = [1e-16, 1e-14, 1e-12]
 
 
-def hca(*args, check=True, cwd=None):
-    p = subprocess.run([HCA, *args], capture_output=True, text=True, cwd=cwd)
-    if check and p.returncode != 0:
-        sys.exit(f"hca {' '.join(args)} exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
-    return p
-
-
 def workdir(name):
-    d = os.path.join(tempfile.gettempdir(), f"hca-calib-test-{name}-{os.getpid()}")
-    shutil.rmtree(d, ignore_errors=True)
-    os.makedirs(d)
-    return d
+    return sweeptest.workdir(name, "calib")
 
 
 def make_data(d, noise=0.01, seed=7, rates=RATES, perms=PERMS):

@@ -5,46 +5,32 @@ if(NOT (HCA_BUILD_FIT AND HCA_BUILD_SWEEP))
   return()
 endif()
 find_program(HCA_STUDY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(HCA_STUDY_PYTHON)
-  add_test(NAME study_fig1_data
-           COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fig1_data.py)
-  set_tests_properties(study_fig1_data PROPERTIES
-    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS "study;slow")
+if(NOT HCA_STUDY_PYTHON)
+  return()
 endif()
+
+# hca_study_test(NAME SCRIPT TIMEOUT LABELS [COST]): a Python study test driving the hca binary.
+# COST starts the longest ones early in a fresh tree (no ctest timing history).
+function(hca_study_test name script timeout labels)
+  add_test(NAME ${name} COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1" TIMEOUT ${timeout} LABELS "${labels}")
+  if(ARGC GREATER 4)
+    set_tests_properties(${name} PROPERTIES COST ${ARGV4})
+  endif()
+endfunction()
+
+# Fig. 1a quick: the data behind Fig. 1.
+hca_study_test(study_fig1_data test_fig1_data.py 300 "study;slow")
 # Fig. 1b (b = 1) and Fig. 2 (the collapse across materials, the forms of C_solid): reduced or quick
 # studies end to end, with `hca report`.
-if(HCA_STUDY_PYTHON)
-  foreach(t fig1b_data fig2_data)
-    add_test(NAME study_${t} COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
-    set_tests_properties(study_${t} PROPERTIES
-      ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-      TIMEOUT 300 LABELS study)
-  endforeach()
-endif()
+hca_study_test(study_fig1b_data test_fig1b_data.py 300 study)
+hca_study_test(study_fig2_data test_fig2_data.py 300 study)
 # Figs. 4, 5 and 7 (the shear scene): the quick studies fig4-quick, fig5-quick and fig7-quick end to
-# end, with `hca report` (~45 s on 2 cores).
-if(HCA_STUDY_PYTHON)
-  add_test(NAME study_shear_quick COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shear_quick.py)
-  # COST: start it early in a fresh tree (no ctest timing history), as the longest study test
-  set_tests_properties(study_shear_quick PROPERTIES
-    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS study COST 200)
-endif()
+# end, with `hca report` (~45 s on 2 cores; the longest study test).
+hca_study_test(study_shear_quick test_shear_quick.py 300 study 200)
 # The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
-if(HCA_STUDY_PYTHON)
-  add_test(NAME golden_uniaxial
-           COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_golden_uniaxial.py)
-  set_tests_properties(golden_uniaxial PROPERTIES
-    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600 LABELS "study;slow" COST 150)  # one of the longest: started early (see study_shear_quick)
-endif()
+hca_study_test(golden_uniaxial test_golden_uniaxial.py 600 "study;slow" 150)
 # The stability map's quick variant: every run ok within its balances, a named stop or a named
 # failure (docs/stability.md); ~20-40 s on 2 cores.
-if(HCA_STUDY_PYTHON)
-  add_test(NAME study_stability_map_quick
-           COMMAND ${HCA_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability_map.py)
-  set_tests_properties(study_stability_map_quick PROPERTIES
-    ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 300 LABELS study)
-endif()
+hca_study_test(study_stability_map_quick test_stability_map.py 300 study)

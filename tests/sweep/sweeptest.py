@@ -19,8 +19,8 @@ def hca(*args, check=True, env=None, cwd=None):
     return p
 
 
-def workdir(name):
-    d = os.path.join(tempfile.gettempdir(), f"hca-sweep-test-{name}-{os.getpid()}")
+def workdir(name, area="sweep"):
+    d = os.path.join(tempfile.gettempdir(), f"hca-{area}-test-{name}-{os.getpid()}")
     shutil.rmtree(d, ignore_errors=True)
     os.makedirs(d)
     return d
