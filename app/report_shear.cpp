@@ -187,14 +187,6 @@ using shear::Row;
 
 namespace shear {
 
-fit::Table subtable(const fit::Table& t, const std::vector<std::size_t>& rows) {
-  fit::Table s;
-  s.columns = t.columns;
-  s.source = t.source;
-  for (std::size_t i : rows) s.rows.push_back(t.rows[i]);
-  return s;
-}
-
 static nlohmann::json xy(const std::vector<double>& x, const std::vector<double>& y, double sx, double sy) {
   nlohmann::json a = nlohmann::json::array(), b = nlohmann::json::array();
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -216,17 +208,29 @@ nlohmann::json series(const std::vector<double>& x, const std::vector<double>& y
 const char* const kColors[10] = {"tab:blue",   "tab:orange", "tab:green", "tab:red",   "tab:purple",
                                  "tab:brown", "tab:pink",   "tab:gray",  "tab:olive", "tab:cyan"};
 
-bool single_rate_scene_settings(const std::vector<Row>& rows) {
+}  // namespace shear
+
+using shear::kColors;
+using shear::series;
+
+namespace {
+
+fit::Table subtable(const fit::Table& t, const std::vector<std::size_t>& rows) {
+  fit::Table s;
+  s.columns = t.columns;
+  s.source = t.source;
+  for (std::size_t i : rows) s.rows.push_back(t.rows[i]);
+  return s;
+}
+
+// Whether the runs share the layer's hardening, b and the pore-volume rule.
+bool same_layer_settings(const std::vector<Row>& rows) {
   for (const Row& r : rows)
     if (r.hardening_Pa != rows.front().hardening_Pa || r.b != rows.front().b || r.rule != rows.front().rule) return false;
   return true;
 }
 
-}  // namespace shear
-
-using shear::series;
-using shear::subtable;
-using shear::kColors;
+}  // namespace
 
 // ------------------------------------------------------------------------------------------------
 // Fig. 4: tau_c against sigma_N, k = 0
@@ -251,7 +255,7 @@ void fig4_write(ReportContext& c) {
       "h = {:g} GPa, b = {:g}, `{}` pore-volume rule.{}\n\n",
       n, r0.sigma_n_Pa / 1e6, rows.back().sigma_n_Pa / 1e6, r0.rate_1_s, 1e3 * r0.height_m, r0.spacings, r0.layer_rows,
       r0.width_fraction, r0.hardening_Pa / 1e9, r0.b, r0.rule,
-      shear::single_rate_scene_settings(rows) ? "" : " (the runs differ in h, b or the rule: read the table with care)");
+      same_layer_settings(rows) ? "" : " (the runs differ in h, b or the rule: read the table with care)");
 
   // the two branches: a hinge (two straight segments, the split with the least squared residual)
   struct Line {

@@ -64,13 +64,10 @@ struct ContinuumPoint {
 const std::vector<ContinuumPoint>& continuum_fig4();
 const std::vector<ContinuumPoint>& continuum_fig5();
 
-// Figure helpers (scripts/report_figures.py specs): a series scaled by sx, sy; ten colours; the
-// rows of a table; whether the runs share h, b and the pore-volume rule.
+// Figure helpers (scripts/report_figures.py specs): a series scaled by sx, sy; ten colours.
 nlohmann::json series(const std::vector<double>& x, const std::vector<double>& y, double sx, double sy,
                       const std::string& label, const std::string& style, const std::string& color = "");
 extern const char* const kColors[10];
-fit::Table subtable(const fit::Table& t, const std::vector<std::size_t>& rows);
-bool single_rate_scene_settings(const std::vector<Row>& rows);
 
 }  // namespace hca::cli::shear
 

@@ -99,7 +99,6 @@ void fig5_write(ReportContext& c) {
     return w;
   }(), &Row::a_prime_Pa);
   std::vector<double> mean(A.size(), 0.0);
-  std::vector<int> count(A.size(), 0);
   double spread = 0, spread_A = NAN;
   for (std::size_t i = 0; i < A.size(); ++i) {
     std::vector<double> v;
@@ -107,7 +106,6 @@ void fig5_write(ReportContext& c) {
       for (const Row* r : k.points)
         if (shear::same(r->a_prime_Pa, A[i])) v.push_back(r->tau_Pa);
     for (double x : v) mean[i] += x;
-    count[i] = int(v.size());
     mean[i] /= double(v.size());
     if (v.size() > 1) {
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
