@@ -29,8 +29,8 @@ hca_study_test(study_fig2_data test_fig2_data.py 300 study)
 # Figs. 4, 5 and 7 (the shear scene): the quick studies fig4-quick, fig5-quick and fig7-quick end to
 # end, with `hca report` (~45 s on 2 cores; the longest study test).
 hca_study_test(study_shear_quick test_shear_quick.py 300 study 200)
-# The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6.
-hca_study_test(golden_uniaxial test_golden_uniaxial.py 600 "study;slow" 150)
+# The uniaxial results of the engine before the protocol seam (tests/golden/), to 1e-6 (~20 s).
+hca_study_test(golden_uniaxial test_golden_uniaxial.py 600 "study;slow" 40)
 # The stability map's quick variant: every run ok within its balances, a named stop or a named
 # failure (docs/stability.md); ~20-40 s on 2 cores.
 hca_study_test(study_stability_map_quick test_stability_map.py 300 study)

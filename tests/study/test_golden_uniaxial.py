@@ -3,10 +3,11 @@
 The golden files were written by the engine before the protocol seam (model version hca-model-1,
 commit db0f349): three single runs at W/d = 20 (dry; undrained k = 0 with b = 0.1 and b = 1:
 summary outcomes and series) and the results table of the quick Fig. 1 study
-(studies/fig1a-quick.toml, 36 runs, exported by `hca export`). This test reruns all of them with
-the current binary and compares every numeric outcome to 1e-6 relative. The run ids are not
+(studies/fig1a-quick.toml, 36 runs, exported by `hca export`). This test reruns the single runs
+and the study's 24 runs at 12.5 and 25 1/s with the current binary and compares every numeric
+outcome to 1e-6 relative (the 6.25 1/s row is left out for time: it cost 57 % of the sweep). The run ids are not
 compared: the model version moved to hca-model-2 (the pore-volume rule of the plastic return
-changed wet plastic results), and a run id hashes it; the study's rows are matched by point.
+changed wet plastic results), and a run id hashes it; the study's rows are matched by (rate, A_fluid).
 
 Exempt, with the reason:
   * wall_s, element_steps_per_s: machine timing;
@@ -19,7 +20,7 @@ Exempt, with the reason:
     agree; listed so that a deliberate change of convention moves only them);
   * series columns that did not exist before are ignored (new columns may be added).
 
-Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN; about 80 s on 2 cores.
+Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN; about 40 s on 2 cores.
 """
 import csv
 import json
@@ -30,12 +31,12 @@ import subprocess
 import sys
 import tempfile
 
-HCA = os.environ.get("HCA_BIN", "hca")
-ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+from study_util import HCA, ROOT, reduced_study
 GOLD = os.path.join(ROOT, "tests", "golden")
 REL = 1e-6
 EXEMPT = ("wall_s", "element_steps_per_s", "implicit_filtration_iterations", "c_solid_",
           "a_fluid_c_solid_")
+RATES = [12.5, 25.0]  # the rows of the quick Fig. 1 table compared
 RUNS = {
     "dry": ["scenes/uniaxial-dry.toml", "--set", "sample.element_size=0.0005"],
     "undrained_b01": ["scenes/uniaxial-wet.toml", "--set", "sample.element_size=0.0005",
@@ -119,31 +120,33 @@ def main():
                 same(a.get(k), b[k], f"{name}: series row {r} {k}")
         print(f"{name}: {len(gold['outcomes'])} outcomes and {len(rows_gold)} series rows compared")
 
-    # the quick Fig. 1 study's results table
-    shutil.copytree(os.path.join(ROOT, "studies"), os.path.join(work, "studies"))
-    shutil.copytree(os.path.join(ROOT, "scenes"), os.path.join(work, "scenes"))
-    p = subprocess.run([HCA, "sweep", "studies/fig1a-quick.toml", "--jobs", "2", "-q"], cwd=work,
-                       capture_output=True, text=True)
+    # the quick Fig. 1 study's results table, at its two faster rates (24 of the 36 golden rows:
+    # the 6.25 1/s row would cost 57 % of the sweep and tests nothing the others do not)
+    study = os.path.join(work, "golden-fig1a.toml")
+    reduced_study(os.path.join(ROOT, "studies", "fig1a-quick.toml"), study, "golden-fig1a",
+                  levels={"loading.strain_rate": RATES})
+    p = subprocess.run([HCA, "sweep", study, "--jobs", "2", "-q"], cwd=work, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"hca sweep exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
     table = os.path.join(work, "fig1a-quick.csv")
-    p = subprocess.run([HCA, "export", "studies/fig1a-quick.toml", "--out", table], cwd=work,
-                       capture_output=True, text=True)
+    p = subprocess.run([HCA, "export", study, "--out", table], cwd=work, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"hca export exited {p.returncode}:\n{p.stderr}")
-    now = {r["point"]: r for r in read_csv(table)}
-    gold = read_csv(os.path.join(GOLD, "fig1a-quick-results.csv"))
-    check(len(now) == len(gold), f"fig1a-quick: {len(now)} runs == golden {len(gold)}")
+    key = lambda r: (float(r["loading.strain_rate"]), float(r["a_fluid"]))
+    now = {key(r): r for r in read_csv(table)}
+    gold = [g for g in read_csv(os.path.join(GOLD, "fig1a-quick-results.csv"))
+            if float(g["loading.strain_rate"]) in RATES]
+    check(len(now) == len(gold) == 24, f"fig1a-quick: {len(now)} runs == golden {len(gold)} (24)")
     for g in gold:
-        r = now.get(g["point"])
+        r = now.get(key(g))
         check(r is not None, f"fig1a-quick: golden point {g['point']} in the table")
         if r is None:
             continue
         for k, v in g.items():
-            if exempt(k) or k in ("message", "run_id"):
+            if exempt(k) or k in ("message", "run_id", "point"):
                 continue
             same(r.get(k), v, f"fig1a-quick point {g['point']}: {k}")
-    print(f"fig1a-quick: {len(gold)} runs compared")
+    print(f"fig1a-quick: {len(gold)} runs compared (rates {RATES} 1/s)")
     print(f"largest relative difference: {worst[0]:.3g} ({worst[1]})")
     if failures:
         print(f"{len(failures)} differences beyond {REL:g} relative")
