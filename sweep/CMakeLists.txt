@@ -19,6 +19,9 @@ add_library(hca_sweep STATIC
   sweep_cli.cpp
 )
 target_include_directories(hca_sweep PUBLIC ${PROJECT_SOURCE_DIR})
+# Orchestration, readers and the store: no hot path (the engine runs in hca_engine at -O3), so -O1 in
+# Release, which cuts its compile time (the CI budget, docs/reliability.md).
+target_compile_options(hca_sweep PRIVATE $<$<CONFIG:Release>:-O1>)
 target_link_libraries(hca_sweep PUBLIC hca_engine SQLite::SQLite3 ${HDF5_LIBRARIES} GSL::gsl
                       fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::TOMLPP)
 target_include_directories(hca_sweep SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
