@@ -10,15 +10,14 @@ largest-A value). Writes a markdown table to stdout (docs/benchmarks.md quotes i
 Usage: /usr/bin/python3 bench/mass_scaling_error.py studies/fig1a-full.toml studies/fig1a-fast.toml \
            [studies/fig1b-full.toml studies/fig1b-fast.toml ...] [--hca build/app/hca]
 """
-import argparse, csv, io, subprocess, sys
+import argparse, sys
 
-QUANTITIES = [("first_failure_stress_Pa", "first failure"), ("strength_Pa", "peak")]
+from error_front import QUANTITIES, load  # the store through `hca export`; the two outcomes
 
 
 def points(study, hca):
-    out = subprocess.run([hca, "export", study], check=True, capture_output=True, text=True).stdout
-    rows = [r for r in csv.DictReader(io.StringIO(out))]
-    bad = [r["run_id"] for r in rows if r["status"] != "ok"]
+    rows = load(study, hca)[1]  # every row, to refuse a store with runs not ok
+    bad = [r["run_id"] for r in rows if r.get("status") != "ok"]
     if bad:
         sys.exit(f"{study}: {len(bad)} runs not ok ({', '.join(bad[:3])}...): sweep it first")
     return {(float(r["loading.strain_rate"]), float(r["a_fluid"])): r for r in rows}

@@ -27,5 +27,3 @@ set_tests_properties(cli_bad_input PROPERTIES LABELS "engine;unit")
 add_test(NAME parameters_doc_current
          COMMAND sh -c "$<TARGET_FILE:hca> params --markdown | diff -u ${PROJECT_SOURCE_DIR}/docs/parameters.md -")
 set_tests_properties(parameters_doc_current PROPERTIES LABELS "engine;unit")
-# the test code itself is not timed (the libraries it tests keep their flags): -O1 for compile time
-target_compile_options(engine_tests PRIVATE $<$<CONFIG:Release>:-O1>)

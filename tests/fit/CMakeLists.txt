@@ -9,5 +9,3 @@ add_executable(fit_tests
 target_link_libraries(fit_tests PRIVATE hca_fit GTest::gtest_main)
 target_compile_definitions(fit_tests PRIVATE HCA_FIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS unit)
-# the test code itself is not timed (the libraries it tests keep their flags): -O1 for compile time
-target_compile_options(fit_tests PRIVATE $<$<CONFIG:Release>:-O1>)

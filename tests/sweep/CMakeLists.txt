@@ -39,5 +39,3 @@ if(HCA_SYSTEM_PYTHON)
     ENVIRONMENT "HCA_BIN=$<TARGET_FILE:hca>;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300 LABELS "sweep;readme;study")
 endif()
-# the test code itself is not timed (the libraries it tests keep their flags): -O1 for compile time
-target_compile_options(sweep_tests PRIVATE $<$<CONFIG:Release>:-O1>)
