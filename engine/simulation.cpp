@@ -92,8 +92,7 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
   e_.y = lattice_.y;
   e_.lsq.assign(N, LeastSquaresSums{});
   e_.force.assign(N, ForceSums{});
-  e_.love.assign(N, LoveSums{});
-  for (auto* c : {&e_.vx, &e_.vy, &e_.theta, &e_.omega, &e_.dsigma_mean,
+  for (auto* c : {&e_.vx, &e_.vy, &e_.omega, &e_.dsigma_mean,
                   &e_.sxx, &e_.syy, &e_.sxy, &e_.boundary_fx, &e_.boundary_fy, &e_.dp_stress})
     *c = zeros(N);
   if (stages_.plane_strain) e_.szz = zeros(N);
@@ -126,7 +125,8 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
   std::normal_distribution<double> normal(0.0, 1.0);
   p_.i.resize(P);
   p_.j.resize(P);
-  p_.shift_x.resize(P);
+  for (const auto& lp : lattice_.pairs) periodic_pairs_ = periodic_pairs_ || lp.shift_x != 0;
+  if (periodic_pairs_) p_.shift_x.resize(P);
   for (auto* c : {&p_.sigma, &p_.tau, &p_.nx, &p_.ny, &p_.r, &p_.dr_r, &p_.dl_r}) *c = zeros(P);
   p_.area.assign(P, d / std::sqrt(3.0));
   p_.love_weight.assign(P, (d / 2) * (d / std::sqrt(3.0)) / volume);
@@ -145,7 +145,7 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
     const auto& lp = lattice_.pairs[k];
     p_.i[k] = lp.i;
     p_.j[k] = lp.j;
-    p_.shift_x[k] = lp.shift_x;
+    if (periodic_pairs_) p_.shift_x[k] = lp.shift_x;
     const Material& mi = materials_[e_.material[lp.i]];
     const Material& mj = materials_[e_.material[lp.j]];
     const auto law = law::PairElastic::between(mi.shear_modulus_Pa, mj.shear_modulus_Pa);
@@ -160,7 +160,11 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
     p_.breakable[k] = (mi.fracture && mj.fracture) ? 1 : 0;
     p_.post_failure[k] = std::uint8_t(law::weaker(law::PostFailure(mi.post_failure),
                                                   law::PostFailure(mj.post_failure)));
-    if (p_.breakable[k]) stages_.fracture = true;
+    if (p_.breakable[k]) {
+      weakest_breakable_strength_Pa_ =
+          stages_.fracture ? std::min(weakest_breakable_strength_Pa_, p_.strength[k]) : p_.strength[k];
+      stages_.fracture = true;
+    }
     if (stages_.pair_damping) {
       // zeta x critical damping of the pair's normal spring: k_n = stiffness S / r
       const double kn = law.k_Pa * p_.area[k] / d;

@@ -158,6 +158,8 @@ class Simulation {
 
  private:
   void setup(Lattice lattice, std::unique_ptr<Protocol> protocol = nullptr);
+  template <bool Uniform>
+  void kick_drift_impl();
   template <bool PlaneStrain, bool Fluid, bool Uniform>
   void element_strain_impl();
   template <bool Uniform>
@@ -166,7 +168,7 @@ class Simulation {
   void fracture_impl();
   template <bool Uniform>
   void pair_stress_impl();
-  template <bool Uniform>
+  template <bool Uniform, bool Periodic>
   void pair_forces_impl();
   void setup_fluid();
   law::PoreFluidElement pore_fluid_law(const Material& m) const;
@@ -193,6 +195,8 @@ class Simulation {
   Pairs p_;
   StageList stages_;
   std::vector<std::uint32_t> plastic_elements_, plastic_pairs_;
+  double weakest_breakable_strength_Pa_ = 0;  // min sigma_c of the breakable pairs (set-up)
+  bool periodic_pairs_ = false;  // some pair sees a periodic image (Pairs::shift_x present)
   double dt_ = 0, time_ = 0, c_p_ = 0;
   std::int64_t steps_ = 0, broken_ = 0;
   EnergyLedger energy_;

@@ -18,6 +18,16 @@ namespace hca {
 // (engine/boundary.hpp): a prescribed or servo velocity, whose reaction (the force the boundary
 // exerts to impose it) enters their Love stress, a traction, or free motion.
 void Simulation::kick_drift() {
+  if (stages_.uniform_materials) kick_drift_impl<true>();
+  else kick_drift_impl<false>();
+}
+
+// Uniform: one material, so every element has the same mass and rotational inertia (read once).
+template <bool Uniform>
+void Simulation::kick_drift_impl() {
+  assert(!Uniform || materials_.size() == 1);
+  const double mass_uniform = e_.mass.empty() ? 0.0 : e_.mass[0];
+  const double inertia_uniform = e_.inertia.empty() ? 0.0 : e_.inertia[0];
   const double dt = dt_;
   const double t_half = time_ + 0.5 * dt;
   const double alpha = stages_.local_damping ? scene_.numerics.damping_ratio : 0.0;
@@ -86,7 +96,7 @@ void Simulation::kick_drift() {
       fy -= alpha * std::abs(fy) * sign(e_.vy[i]);
       tq -= alpha * std::abs(tq) * sign(e_.omega[i]);
     }
-    const double m = e_.mass[i];
+    const double m = Uniform ? mass_uniform : e_.mass[i];
     const auto g = e_.group[i];
     if (g == kNoGroup) {
       e_.vx[i] += fx / m * dt;
@@ -97,12 +107,10 @@ void Simulation::kick_drift() {
       ext_power += drive(G.y.kind, s.vy, s.fy_each, m, fy, e_.vy[i], e_.boundary_fy[i], s.ry, s.sum_vy);
       ext_power += drive(G.x.kind, s.vx, s.fx_each, m, fx, e_.vx[i], e_.boundary_fx[i], s.rx, s.sum_vx);
     }
-    e_.omega[i] += tq / e_.inertia[i] * dt;
+    e_.omega[i] += tq / (Uniform ? inertia_uniform : e_.inertia[i]) * dt;
     e_.x[i] += e_.vx[i] * dt;
     e_.y[i] += e_.vy[i] * dt;
-    e_.theta[i] += e_.omega[i] * dt;
     e_.force[i] = ForceSums{};
-    e_.lsq[i] = LeastSquaresSums{};
   }
   // each group's reactions, displacements and work
   for (std::size_t g = 0; g < groups_.size(); ++g) {
@@ -123,6 +131,8 @@ void Simulation::kick_drift() {
   }
   energy_.external_work += ext_power * dt;
 }
+template void Simulation::kick_drift_impl<true>();
+template void Simulation::kick_drift_impl<false>();
 
 // Relative displacement of each pair over the step, split into the centre-distance change d_r
 // and the shear displacement d_l at the contact point (rotations included, model.md 3.1), and the
@@ -170,7 +180,8 @@ void Simulation::element_strain_impl() {
   for (std::size_t i = 0; i < N; ++i) {
     const ElementLaws& L = Uniform ? uniform : laws_of(i);
     const double c = L.many_body_c;
-    const auto& l = e_.lsq[i];
+    const LeastSquaresSums l = e_.lsq[i];
+    e_.lsq[i] = LeastSquaresSums{};  // read: the next step's pairs sum from zero
     const double bxx = l.b_xx, bxy = l.b_xy, byy = l.b_yy;
     const double det = bxx * byy - bxy * bxy;
     double tr2 = 0;
@@ -213,7 +224,7 @@ void Simulation::element_strain_impl() {
     }
     e_.dsigma_mean[i] = drive;
     if constexpr (PlaneStrain) e_.szz[i] += drive;  // d sigma_zz = D (eps_zz = 0)
-    e_.love[i] = LoveSums{};
+    e_.sxx[i] = e_.syy[i] = e_.sxy[i] = 0;  // pair_stress sums the Love average into them
   }
   if constexpr (Fluid) {
     fluid_.floored_elements = floored;
@@ -273,14 +284,12 @@ void Simulation::pair_stress_impl() {
     const double cxx = w * (s * nx * nx - t * nx * ny);
     const double cyy = w * (s * ny * ny + t * nx * ny);
     const double cxy = w * (s * nx * ny + 0.5 * t * (nx * nx - ny * ny));
-    auto& li = e_.love[i];
-    auto& lj = e_.love[j];
-    li.xx += cxx;
-    li.yy += cyy;
-    li.xy += cxy;
-    lj.xx += cxx;
-    lj.yy += cyy;
-    lj.xy += cxy;
+    e_.sxx[i] += cxx;
+    e_.syy[i] += cyy;
+    e_.sxy[i] += cxy;
+    e_.sxx[j] += cxx;
+    e_.syy[j] += cyy;
+    e_.sxy[j] += cxy;
   }
   energy_.internal_work += work;
 }
@@ -288,12 +297,7 @@ void Simulation::pair_stress_impl() {
 // Love stress of a boundary group's elements includes the boundary reaction acting at the arm sqrt(3) d / 4
 // (model.md 11.4): sigma_ab += arm_a F_b / V, symmetrised.
 void Simulation::love_stress() {
-  const std::size_t N = e_.size();
-  for (std::size_t i = 0; i < N; ++i) {
-    e_.sxx[i] = e_.love[i].xx;
-    e_.syy[i] = e_.love[i].yy;
-    e_.sxy[i] = e_.love[i].xy;
-  }
+  // the pairs' shares are summed by pair_stress; what is left is the boundary reactions'
   if (!stages_.boundary_groups) return;
   for (const auto& g : groups_) {
     const double arm = g.love_arm_m;
@@ -377,14 +381,22 @@ void Simulation::fracture_impl() {
   // is at most the larger of the elements' own values when both have the pair's lambda and b (one
   // material): such pairs of two elements below the pair's strength cannot break and are skipped
   // after one comparison; pairs between two materials are always evaluated
+  // With one material the same bound holds for the whole sample: while every element is below
+  // the weakest breakable pair's strength, no pair can break and the pair loop is skipped (the
+  // same pairs are skipped one by one otherwise: the outcome is identical)
   const std::size_t N = e_.size(), P = p_.size();
+  const double bound = (1 - 1e-12) * weakest_breakable_strength_Pa_;
+  bool some_at_bound = false;  // (or not finite)
   for (std::size_t i = 0; i < N; ++i) {
     const ElementLaws& L = Uniform ? uniform : laws_of(i);
     const auto inv = law::StressInvariants::of(e_.sxx[i], e_.syy[i], strain ? e_.szz[i] : 0.0,
                                                e_.sxy[i]);
     const double bP = fluid ? L.pore_pressure_factor * (e_.pore_pressure[i] - P0) : 0.0;
-    e_.dp_stress[i] = L.fracture.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
+    const double dp = L.fracture.equivalent(inv.mean_Pa, inv.eq_Pa, bP);
+    e_.dp_stress[i] = dp;
+    some_at_bound = some_at_bound || !(dp < bound);
   }
+  if (Uniform && !some_at_bound) return;
   for (std::size_t k = 0; k < P; ++k) {
     if (!p_.linked[k] || !p_.breakable[k]) continue;
     const auto i = p_.i[k], j = p_.j[k];
@@ -414,11 +426,14 @@ template void Simulation::fracture_impl<false>();
 // Geometry at the new positions, then the pair forces F = S (sigma n + tau t) (+ viscous pair
 // damping on the relative velocity), equal and opposite on i and j, and torques q S tau on both.
 void Simulation::pair_forces() {
-  if (stages_.uniform_pairs) pair_forces_impl<true>();
-  else pair_forces_impl<false>();
+  const bool u = stages_.uniform_pairs;
+  if (periodic_pairs_) u ? pair_forces_impl<true, true>() : pair_forces_impl<false, true>();
+  else u ? pair_forces_impl<true, false>() : pair_forces_impl<false, false>();
 }
 
-template <bool Uniform>
+// Periodic: some pair sees j's periodic image (Pairs::shift_x); without such pairs the column is
+// absent.
+template <bool Uniform, bool Periodic>
 void Simulation::pair_forces_impl() {
   const PairConstants u = uniform_;
   const bool damp = stages_.pair_damping;
@@ -427,7 +442,8 @@ void Simulation::pair_forces_impl() {
   double dissipated = 0;
   for (std::size_t k = 0; k < P; ++k) {
     const auto i = p_.i[k], j = p_.j[k];
-    const double dx = e_.x[j] + p_.shift_x[k] - e_.x[i], dy = e_.y[j] - e_.y[i];
+    const double xj = Periodic ? e_.x[j] + p_.shift_x[k] : e_.x[j];
+    const double dx = xj - e_.x[i], dy = e_.y[j] - e_.y[i];
     const double r = std::sqrt(dx * dx + dy * dy);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;

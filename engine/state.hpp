@@ -14,18 +14,13 @@ struct ForceSums {
   double fx, fy, torque, unused;
 };
 
-struct LoveSums {
-  double xx, yy, xy, unused;
-};
-
 struct Elements {
   // kinematics (leapfrog: velocities live at half steps)
-  std::vector<double> x, y, vx, vy, theta, omega;  // m, m/s, rad, rad/s
+  // (no rotation angle: the pair law needs only the rotation rate, and nothing reads the angle)
+  std::vector<double> x, y, vx, vy, omega;  // m, m/s, rad/s
   // force accumulators of the current step, N and N·m per unit thickness (packed like lsq: every
   // pair of the element adds to them)
   std::vector<ForceSums> force;
-  // the pairs' shares of the Love average of the step, copied into sxx, syy, sxy by love_stress
-  std::vector<LoveSums> love;
   // inertia and geometry (fixed)
   std::vector<double> mass, inertia, volume;       // kg, kg·m², m³ (cell area × 1 m)
   std::vector<std::uint8_t> group;                 // boundary group (kNoGroup: none)
@@ -35,7 +30,8 @@ struct Elements {
   std::vector<LeastSquaresSums> lsq;
   // many-body drive of this step: D = c d sigma_mean - (2G/3K) a dP (Pa), laws/pore_fluid.hpp
   std::vector<double> dsigma_mean;
-  // Love mean stress (tension positive) and the out-of-plane stress (plane strain only)
+  // Love mean stress (tension positive; summed from zero each step by pair_stress, the boundary
+  // reactions added by love_stress) and the out-of-plane stress (plane strain only)
   std::vector<double> sxx, syy, sxy, szz;
   // Drucker-Prager equivalent stress of the element (Pa), a bound for its pairs' check
   std::vector<double> dp_stress;
@@ -59,7 +55,8 @@ struct Elements {
 
 struct Pairs {
   std::vector<std::uint32_t> i, j;
-  std::vector<double> shift_x;      // periodic image of j seen from i: x_j + shift_x (m)
+  std::vector<double> shift_x;      // periodic image of j seen from i: x_j + shift_x (m); only
+                                    // if some pair crosses a periodic seam
   std::vector<double> area;         // S_ij, contact length per unit thickness (m)
   std::vector<double> love_weight;  // q S / V (-), the pair's weight in the Love average
   std::vector<double> stiffness;    // k: d sigma = k d_r/r + ..., 2 G_i G_j/(G_i+G_j) x 2 (Pa)

@@ -94,6 +94,16 @@ TEST(Materials, UniformAndPerElementPathsAgreeBitwiseDry) {
                 300);
 }
 
+// Periodic in x: the pair loops read j's periodic image (Pairs::shift_x, absent otherwise).
+TEST(Materials, UniformAndPerElementPathsAgreeBitwisePeriodic) {
+  const Scene s = test::scene_of({"sample.width=0.004", "sample.height=0.006",
+                                  "sample.element_size=0.0004", "loading.strain_rate=200",
+                                  "sample.periodic_x=true"});
+  ASSERT_FALSE(Simulation(s).pairs().shift_x.empty());
+  ASSERT_TRUE(Simulation(test::scene_of({"sample.element_size=0.0004"})).pairs().shift_x.empty());
+  compare_paths(s, 300);
+}
+
 TEST(Materials, UniformAndPerElementPathsAgreeBitwiseWetPlasticPlaneStrain) {
   compare_paths(test::scene_of({"sample.width=0.004", "sample.height=0.006",
                                 "sample.element_size=0.0004", "loading.strain_rate=200",
