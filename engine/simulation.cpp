@@ -125,7 +125,8 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
   std::normal_distribution<double> normal(0.0, 1.0);
   p_.i.resize(P);
   p_.j.resize(P);
-  for (const auto& lp : lattice_.pairs) periodic_pairs_ = periodic_pairs_ || lp.shift_x != 0;
+  periodic_pairs_ = std::any_of(lattice_.pairs.begin(), lattice_.pairs.end(),
+                               [](const auto& lp) { return lp.shift_x != 0; });
   if (periodic_pairs_) p_.shift_x.resize(P);
   for (auto* c : {&p_.sigma, &p_.tau, &p_.nx, &p_.ny, &p_.r, &p_.dr_r, &p_.dl_r}) *c = zeros(P);
   p_.area.assign(P, d / std::sqrt(3.0));
@@ -161,8 +162,7 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
     p_.post_failure[k] = std::uint8_t(law::weaker(law::PostFailure(mi.post_failure),
                                                   law::PostFailure(mj.post_failure)));
     if (p_.breakable[k]) {
-      weakest_breakable_strength_Pa_ =
-          stages_.fracture ? std::min(weakest_breakable_strength_Pa_, p_.strength[k]) : p_.strength[k];
+      weakest_breakable_strength_Pa_ = std::min(weakest_breakable_strength_Pa_, p_.strength[k]);
       stages_.fracture = true;
     }
     if (stages_.pair_damping) {

@@ -10,6 +10,7 @@
 //   * all stresses are tension positive (Pa), per unit thickness in 2D.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -195,7 +196,8 @@ class Simulation {
   Pairs p_;
   StageList stages_;
   std::vector<std::uint32_t> plastic_elements_, plastic_pairs_;
-  double weakest_breakable_strength_Pa_ = 0;  // min sigma_c of the breakable pairs (set-up)
+  // min sigma_c of the breakable pairs (set-up; infinite without any)
+  double weakest_breakable_strength_Pa_ = std::numeric_limits<double>::infinity();
   bool periodic_pairs_ = false;  // some pair sees a periodic image (Pairs::shift_x present)
   double dt_ = 0, time_ = 0, c_p_ = 0;
   std::int64_t steps_ = 0, broken_ = 0;
