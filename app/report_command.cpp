@@ -58,7 +58,8 @@ void ReportContext::figure(const std::string& stem, const nlohmann::json& spec, 
     if (!out) throw std::runtime_error(fmt::format("{}: cannot write file", spec_file.string()));
     out << spec.dump(1) << '\n';
   }
-  const fs::path script = fs::path(fit::plot_script_path({})).parent_path() / "report_figures.py";
+  const fs::path script = fit::script_path("report_figures.py");
+  if (!fs::exists(script)) throw std::runtime_error(fmt::format("report: figure script not found: {}", script.string()));
   const std::string cmd = fmt::format("'{}' '{}' '{}' '{}'", fit::python_with_matplotlib(), script.string(),
                                       spec_file.string(), prefix.string());
   if (std::system(cmd.c_str()) != 0)

@@ -12,7 +12,6 @@
 
 #include "calib/calibrate.hpp"
 #include "fit/error.hpp"
-#include "fit/fit_law.hpp"
 #include "fit/plot.hpp"
 #include "fit/report.hpp"
 
@@ -257,7 +256,8 @@ int run_calibrate(const CalibrateOptions& o) {
   std::cout << report_table(rep);
   std::cout << "  report: " << json.string() << "\n";
   if (o.plot) {
-    const std::string script = std::string(HCA_SOURCE_DIR) + "/scripts/plot_calibration.py";
+    const std::string script = fit::script_path("plot_calibration.py");
+    if (!fs::exists(script)) throw std::runtime_error("the figure script was not found: " + script);
     const fs::path png = out / "calibration.png";
     std::string python;
     try {

@@ -122,10 +122,15 @@ nlohmann::json plot_spec(const CollapseResult& r, const Table& table, const Plot
     return spec_of(c.fit, table, o, title);
 }
 
+std::string script_path(const std::string& name) {
+    if (const char* env = std::getenv("HCA_SCRIPTS_DIR"); env && *env) return std::string(env) + "/" + name;
+    return std::string(HCA_SOURCE_DIR) + "/scripts/" + name;
+}
+
 std::string plot_script_path(const PlotOptions& o) {
     if (!o.script.empty()) return o.script;
     if (const char* env = std::getenv("HCA_PLOT_SCRIPT"); env && *env) return env;
-    return std::string(HCA_SOURCE_DIR) + "/scripts/plot_fit.py";
+    return script_path("plot_fit.py");
 }
 
 void render_plot(const nlohmann::json& spec, const PlotOptions& o) {

@@ -14,7 +14,7 @@ namespace hca::fit {
 struct PlotOptions {
     std::string series_column;  ///< one colour per distinct value of this column (empty = one series)
     std::string out_prefix = "fit";
-    std::string script;         ///< empty = $HCA_PLOT_SCRIPT or HCA_SOURCE_DIR/scripts/plot_fit.py
+    std::string script;         ///< empty = $HCA_PLOT_SCRIPT, else script_path("plot_fit.py")
     std::string title;
 };
 
@@ -31,7 +31,14 @@ void render_plot(const nlohmann::json& spec, const PlotOptions& options);
 /// $HCA_PYTHON, else the first of python3, /usr/bin/python3 that can import matplotlib; throws FitError.
 std::string python_with_matplotlib();
 
-/// Script location used by render_plot.
+/// Where hca's plotting scripts are: `$HCA_SCRIPTS_DIR/name` when that variable is set and not
+/// empty, else `HCA_SOURCE_DIR/scripts/name` (the checkout hca was built from). Every command that
+/// runs a script (plot, report, calibrate) finds it here, so a copy of scripts/ can stand in for a
+/// checkout that the running user cannot read.
+std::string script_path(const std::string& name);
+
+/// Script location used by render_plot: options.script, else `$HCA_PLOT_SCRIPT`, else
+/// script_path("plot_fit.py").
 std::string plot_script_path(const PlotOptions& options);
 
 }  // namespace hca::fit

@@ -8,6 +8,7 @@ import tempfile
 
 HCA = os.environ.get("HCA_BIN", "hca")
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the checkout
 # Outcomes that measure the machine, not the physics: excluded when tables are compared.
 NONDETERMINISTIC = {"wall_s", "element_steps_per_s"}
 
@@ -26,9 +27,15 @@ def workdir(name, area="sweep"):
     return d
 
 
-def write_study(path, body, base="tiny-scene.toml"):
+def write_study(path, body, base="tiny-scene.toml", copy_base=False):
+    """A study file at `path` whose base scene is tests/sweep/data/`base`; with copy_base, a copy of
+    that scene beside the study, so that the study reads nothing from the checkout (for a user who
+    cannot read it, as in a clone inside a mode-0700 folder)."""
+    base_path = os.path.join(DATA, base)
+    if copy_base:
+        base_path = shutil.copy(base_path, os.path.join(os.path.dirname(os.path.abspath(path)), base))
     with open(path, "w") as f:
-        f.write(f'base = "{os.path.join(DATA, base)}"\n' + body)
+        f.write(f'base = "{base_path}"\n' + body)
     return path
 
 

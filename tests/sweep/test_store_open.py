@@ -3,7 +3,10 @@
 * a store in a read-only folder is read (mode=ro, immutable) without creating -wal/-shm files.
 The read-only case runs the commands as the unprivileged user 65534 (setpriv): as root, file
 permissions are not enforced, so chmod alone would test nothing. Without setpriv (or as non-root
-already) it runs the commands directly."""
+already) it runs the commands directly. That user may not be able to read the checkout (a clone
+inside a mode-0700 folder, as `mktemp -d` makes): everything the case reads is in the test's own
+world-readable folder: the study and its base scene, the store, a copy of the hca binary and of the
+scripts the readers run (HCA_SCRIPTS_DIR)."""
 import os
 import random
 import shutil
@@ -15,7 +18,7 @@ import sweeptest as T
 
 work = T.workdir("store-open")
 os.chmod(work, 0o755)
-study = T.write_study(os.path.join(work, "s.toml"), T.GRID.format(name="s", reps=3))  # 12 runs
+study = T.write_study(os.path.join(work, "s.toml"), T.GRID.format(name="s", reps=3), copy_base=True)  # 12 runs
 db = os.path.join(work, "results", "s", "study.sqlite")
 T.hca("sweep", study, "--jobs", "2", "-q", cwd=work)
 good_csv = T.hca("export", study, cwd=work).stdout
@@ -68,6 +71,16 @@ os.chmod(db, 0o444)
 os.chmod(sdir, 0o555)
 os.chmod(os.path.dirname(sdir), 0o555)
 before = open(db, "rb").read()
+# What the unprivileged user runs and reads, copied into the test's folder (not the checkout's).
+scripts = os.path.join(work, "scripts")
+os.makedirs(scripts)
+shutil.copy(os.path.join(T.ROOT, "scripts", "plot_fit.py"), scripts)
+hca_copy = shutil.copy(shutil.which(T.HCA) or T.HCA, os.path.join(work, "hca"))
+mpl = os.path.join(work, "mpl")
+os.makedirs(mpl)
+os.chmod(mpl, 0o777)
+env = dict(os.environ, HCA_SCRIPTS_DIR=scripts, MPLCONFIGDIR=mpl)
+needed = [study, os.path.join(work, "tiny-scene.toml"), db, os.path.join(scripts, "plot_fit.py")]
 as_user = []
 if os.geteuid() == 0:
     setpriv = shutil.which("setpriv")
@@ -75,13 +88,19 @@ if os.geteuid() == 0:
         print("SKIP: running as root without setpriv: a read-only folder cannot be tested")
         sys.exit(77)
     as_user = [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups"]
-    if subprocess.run(as_user + [T.HCA, "--version"], capture_output=True).returncode != 0:
-        print("SKIP: user 65534 cannot run the hca binary here")
+# The probe asks for what the case needs: run the binary, read every file, find matplotlib.
+probe = [subprocess.run(as_user + [hca_copy, "--version"], capture_output=True, text=True, env=env),
+         subprocess.run(as_user + ["/usr/bin/python3", "-c",
+                                   "import sys, matplotlib; [open(f, 'rb').read(1) for f in sys.argv[1:]]", *needed],
+                        capture_output=True, text=True, env=env, cwd=work)]
+for p in probe:
+    if p.returncode != 0:
+        print(f"SKIP: user 65534 cannot run what the read-only case needs here: {p.args}\n   {p.stderr[-300:]}")
         sys.exit(77)
 
 
 def run_as(*args):
-    return subprocess.run(as_user + [T.HCA, *args], capture_output=True, text=True, cwd=work)
+    return subprocess.run(as_user + [hca_copy, *args], capture_output=True, text=True, cwd=work, env=env)
 
 
 for args in READERS:
