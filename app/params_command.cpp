@@ -6,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "engine/params.hpp"
+#include "engine/protocol.hpp"
 #include "engine/scene.hpp"
 
 namespace hca::cli {
@@ -21,12 +22,23 @@ const char* type_name(ParamType t) {
   }
   return "text";
 }
-// What a scene that sets nothing (with a [fluid] table) resolves to.
+// What a scene that sets nothing but its kind (with a [fluid] table) resolves to: the defaults of
+// the keys every kind reads from the default kind, those of a kind's own keys from that kind.
 nlohmann::json resolved_defaults() {
-  ParamSet empty;
-  empty.mark_table("fluid");
-  return resolve_scene(empty).resolved;
+  nlohmann::json out = nlohmann::json::object();
+  for (const ProtocolSpec& p : protocol_table()) {
+    ParamSet empty;
+    empty.mark_table("fluid");
+    if (&p != &protocol_table().front()) empty.set("scene.kind", std::string(p.kind), SourceLoc{});
+    const nlohmann::json resolved = resolve_scene(empty).resolved;
+    for (const auto& [k, v] : resolved.items()) {
+      const ParamSpec* spec = find_param_spec(k);
+      if (!out.contains(k) && spec && (spec->kind.empty() || spec->kind == p.kind)) out[k] = v;
+    }
+  }
+  return out;
 }
+std::string kind_of(const ParamSpec& s) { return s.kind.empty() ? "all" : s.kind; }
 }  // namespace
 
 std::string parameters_markdown() {
@@ -37,13 +49,14 @@ std::string parameters_markdown() {
       "contract). Keys marked \"no\" under *id* are output settings: they do not enter the run id.\n"
       "Defaults that depend on other keys are resolved by `resolve_scene` (engine/scene.cpp) and\n"
       "every run records the resolved value of every key in its summary.json. The default column\n"
-      "is the value a scene that sets nothing (with a [fluid] table) resolves to.\n\n"
-      "| key | type | unit | allowed | default | id | meaning |\n|---|---|---|---|---|---|---|\n";
+      "is the value a scene that sets nothing (with a [fluid] table) resolves to; for a key that one\n"
+      "scene kind owns (column *kind*: a scene of another kind refuses it), a scene of that kind.\n\n"
+      "| key | kind | type | unit | allowed | default | id | meaning |\n|---|---|---|---|---|---|---|---|\n";
   const auto defaults = resolved_defaults();
   for (const auto& s : param_specs()) {
     const char* type = type_name(s.type);
     const std::string def = defaults.contains(s.key) ? defaults[s.key].dump() : "(unset)";
-    out += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", s.key, type,
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} |\n", s.key, kind_of(s), type,
                        s.unit.empty() ? "" : s.unit, s.allowed_text(), def,
                        s.identity ? "yes" : "no", s.doc);
   }
@@ -65,9 +78,10 @@ void add_params_command(CLI::App& app) {
     for (const auto& s : param_specs()) {
       const char* type = type_name(s.type);
       const std::string def = defaults.contains(s.key) ? defaults[s.key].dump() : "none (unset)";
-      std::cout << fmt::format("{}{}  [{}]  {}, default {}{}\n    {}\n    allowed: {}\n", first ? "" : "\n", s.key,
+      std::cout << fmt::format("{}{}  [{}]  {}, default {}{}{}\n    {}\n    allowed: {}\n", first ? "" : "\n", s.key,
                                s.unit.empty() ? "-" : s.unit, type, def, s.identity ? "" : " (output: not in the run id)",
-                               s.doc, s.allowed_text());
+                               s.kind.empty() ? "" : fmt::format(" ({} scenes only)", s.kind), s.doc,
+                               s.allowed_text());
       first = false;
     }
     std::cout << "\n(defaults as a scene with a [fluid] table resolves them; some depend on other keys)\n";

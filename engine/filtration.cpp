@@ -187,14 +187,9 @@ void Simulation::setup_fluid() {
 
   // Regime shortcut (docs/model.md): filtration much faster than loading is the drained limit.
   filtration_time_s_ = filtration_time_s();
-  loading_time_s_ = materials_[0].compressive_strength_Pa / materials_[0].young_modulus_Pa /
-                    scene_.loading.strain_rate_1_s;
+  loading_time_s_ = scene_.loading.loading_time_s;
   if (f.drained_limit_ratio > 0) {
-    if (scene_.loading.mode != LoadingMode::velocity)
-      throw InputError(SourceLoc{scene_.file, 0, 0}, "fluid.drained_limit_ratio",
-                       fmt::format("{}", f.drained_limit_ratio),
-                       "compares filtration with the loading time of a strain-rate-driven test",
-                       "loading.mode = \"velocity\", or fluid.drained_limit_ratio = 0");
+    assert(scene_.loading.rate_driven);  // resolve_scene refuses the shortcut otherwise
     if (filtration_time_ratio() < f.drained_limit_ratio) {
       std::vector<std::uint32_t> all(N);
       for (std::size_t i = 0; i < N; ++i) all[i] = std::uint32_t(i);

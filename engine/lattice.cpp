@@ -10,15 +10,20 @@ namespace hca {
 
 double Lattice::row_spacing() const { return std::sqrt(3.0) / 2 * d; }
 
+int hex_lattice_rows(double height_m, double d_m) {
+  const double h = std::sqrt(3.0) / 2 * d_m;  // Lattice::row_spacing()
+  int rows = int(std::lround(height_m / h));
+  if (rows % 2 == 0) rows += (height_m / h > rows) ? 1 : -1;
+  return std::max(rows, 3);
+}
+
 Lattice make_hex_lattice(double width_m, double height_m, double d_m, bool periodic_x) {
   Lattice L;
   L.d = d_m;
   L.periodic_x = periodic_x;
   L.per_row = std::max(1, int(std::lround(width_m / d_m)));
   const double h = L.row_spacing();
-  int rows = int(std::lround(height_m / h));
-  if (rows % 2 == 0) rows += (height_m / h > rows) ? 1 : -1;
-  L.rows = std::max(rows, 3);
+  L.rows = hex_lattice_rows(height_m, d_m);
   const int n = L.per_row;
   L.period_x = periodic_x ? n * d_m : 0;
 

@@ -31,7 +31,9 @@ struct Lattice {
   double load_width() const { return per_row * d; }  // d x (pairs crossing a row gap)/2
 };
 
-// rows: odd number of rows nearest to H / (sqrt(3)/2 d).
+// The odd number of rows nearest to H / (sqrt(3)/2 d), at least 3: the rows make_hex_lattice lays.
+int hex_lattice_rows(double height_m, double d_m);
+// rows: hex_lattice_rows(H, d).
 Lattice make_hex_lattice(double width_m, double height_m, double d_m, bool periodic_x);
 // Renumbers elements by a seeded random permutation (for order-independence tests).
 void shuffle_elements(Lattice& lattice, std::uint64_t seed);

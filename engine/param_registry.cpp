@@ -1,12 +1,14 @@
 // The registry of scene keys: every key the engine accepts, once, with unit, range and meaning.
 // Names of physical parameters are the contract of ../shared/spec/parameters.md.
+#include <fmt/format.h>
+
 #include <limits>
 
 #include "engine/params.hpp"
+#include "engine/protocol.hpp"
 
 namespace hca {
 namespace {
-
 constexpr double inf = std::numeric_limits<double>::infinity();
 
 ParamSpec spec(std::string key, ParamType type, std::string unit, std::string doc) {
@@ -18,6 +20,9 @@ ParamSpec spec(std::string key, ParamType type, std::string unit, std::string do
   return s;
 }
 
+}  // namespace
+
+namespace keys {
 ParamSpec real(std::string key, std::string unit, double lo, double hi, bool lo_open,
                std::string doc) {
   ParamSpec s = spec(std::move(key), ParamType::real, std::move(unit), std::move(doc));
@@ -33,7 +38,7 @@ ParamSpec positive(std::string key, std::string unit, std::string doc) {
 ParamSpec nonneg(std::string key, std::string unit, std::string doc) {
   return real(std::move(key), std::move(unit), 0.0, inf, false, std::move(doc));
 }
-ParamSpec integer(std::string key, double lo, double hi, std::string doc, bool identity = true) {
+ParamSpec integer(std::string key, double lo, double hi, std::string doc, bool identity) {
   ParamSpec s = spec(std::move(key), ParamType::integer, "-", std::move(doc));
   s.lo = lo;
   s.hi = hi;
@@ -42,20 +47,18 @@ ParamSpec integer(std::string key, double lo, double hi, std::string doc, bool i
   return s;
 }
 ParamSpec text(std::string key, std::vector<std::string> choices, std::string doc,
-               bool identity = true) {
+               bool identity) {
   ParamSpec s = spec(std::move(key), ParamType::text, "", std::move(doc));
   s.choices = std::move(choices);
   s.identity = identity;
   return s;
 }
-ParamSpec boolean(std::string key, std::string doc, bool identity = true) {
+ParamSpec boolean(std::string key, std::string doc, bool identity) {
   ParamSpec s = spec(std::move(key), ParamType::boolean, "", std::move(doc));
   s.identity = identity;
   return s;
 }
 
-// The material keys of `solid.` (the sample). The shear scene will register the same keys under
-// `interface.` for its layer (parameters.md).
 void add_material(std::vector<ParamSpec>& v, const std::string& t) {
   v.push_back(positive(t + ".young_modulus", "Pa", "Young's modulus E"));
   v.push_back(positive(t + ".bulk_modulus", "Pa", "true drained bulk modulus K"));
@@ -87,13 +90,23 @@ void add_material(std::vector<ParamSpec>& v, const std::string& t) {
                      "relative std. dev. of sigma_c per linked pair (seeded, default 0)"));
 }
 
+}  // namespace keys
+
+namespace {
+using namespace keys;
+
 std::vector<ParamSpec> build() {
   std::vector<ParamSpec> v;
-  v.push_back(text("scene.kind", {"uniaxial", "shear"},
-                   "benchmark problem: uniaxial compression (paper sec. 3) or constrained shear of "
-                   "an interface layer (paper sec. 4)"));
-  v.push_back(text("scene.plane", {"stress", "strain"},
-                   "2D closure (uniaxial default: stress; shear default: strain)"));
+  std::vector<std::string> kinds;
+  std::string kinds_doc, planes_doc;
+  for (const ProtocolSpec& p : protocol_table()) {
+    kinds.push_back(p.kind);
+    kinds_doc += fmt::format("{}{}: {}", kinds_doc.empty() ? "" : "; ", p.kind, p.doc);
+    planes_doc += fmt::format("{}{} default: {}", planes_doc.empty() ? "" : "; ", p.kind,
+                              p.default_plane == Plane::stress ? "stress" : "strain");
+  }
+  v.push_back(text("scene.kind", kinds, "benchmark problem (" + kinds_doc + ")"));
+  v.push_back(text("scene.plane", {"stress", "strain"}, "2D closure (" + planes_doc + ")"));
   v.push_back(integer("scene.seed", 0, 9.0e15, "seed of every random choice in the scene"));
 
   v.push_back(positive("sample.width", "m", "W, across the load"));
@@ -101,12 +114,8 @@ std::vector<ParamSpec> build() {
   v.push_back(positive("sample.element_size", "m", "d, centre distance of neighbours (default W/40)"));
   v.push_back(boolean("sample.periodic_x",
                       "periodic in x (uniaxial default false: free lateral faces; shear: always)"));
-  v.push_back(positive("sample.interface_width", "m",
-                       "shear: L0, the interface layer's width (default 0.052 L; rounded to whole "
-                       "rows)"));
 
   add_material(v, "solid");
-  add_material(v, "interface");  // shear: the layer; every key defaults to the solid's
 
   v.push_back(positive("fluid.viscosity", "Pa s", "eta"));
   v.push_back(positive("fluid.bulk_modulus", "Pa", "K_fl"));
@@ -133,18 +142,8 @@ std::vector<ParamSpec> build() {
   v.push_back(text("fluid.skeleton", {"deformable", "rigid"},
                    "rigid: mechanics off, pore volumes fixed (pressure diffusion only)"));
 
-  v.push_back(text("loading.mode", {"velocity", "stress", "force"},
-                   "velocity-controlled platen, a traction on the top row, or a rigid platen under a "
-                   "servo-controlled force (stress and force: ramp, then hold)"));
-  v.push_back(positive("loading.target_stress", "Pa",
-                       "stress and force modes: the stress to reach and hold"));
   v.push_back(positive("loading.strain_rate", "1/s",
                        "epsilon_dot: uniaxial V/H; shear V_x/L (the surfaces' relative velocity)"));
-  v.push_back(nonneg("loading.normal_stress", "Pa",
-                     "shear: sigma_N pressed on the surfaces in stage 1 and held (default 41.7e6)"));
-  v.push_back(text("loading.direction", {"compression", "tension"}, "sense of the platen motion"));
-  v.push_back(text("loading.platen", {"frictionless", "bonded"},
-                   "platen rows free in x (frictionless) or held in x (bonded)"));
   v.push_back(nonneg("loading.ramp_time", "s",
                      "smooth (sinusoidal) velocity ramp; default 5 transit times H/c_P"));
 
@@ -181,6 +180,13 @@ std::vector<ParamSpec> build() {
   v.back().identity = false;
   v.push_back(positive("output.max_wall_s", "s", "give up after this wall time (status timeout)"));
   v.back().identity = false;
+
+  // every kind's own keys, owned by it
+  for (const ProtocolSpec& p : protocol_table()) {
+    const std::size_t first = v.size();
+    p.add_keys(v);
+    for (std::size_t k = first; k < v.size(); ++k) v[k].kind = p.kind;
+  }
   return v;
 }
 

@@ -63,10 +63,26 @@ struct ParamSpec {
   // (JSON text, e.g. "\"effective\"" or "0.0"): at that value it is left out of the run id, so
   // stored studies keep their ids; any other value enters it. Empty: always enters.
   std::string identity_neutral;
+  // The scene kind that owns the key ("" for the keys every kind reads): set by the registry for
+  // the keys a kind registers (ProtocolSpec::add_keys); a scene of another kind refuses it.
+  std::string kind;
   std::string allowed_text() const;
 };
 
 const std::vector<ParamSpec>& param_specs();
+
+// Builders of registry entries (engine/param_registry.cpp), for the registry and for a kind's own
+// keys (ProtocolSpec::add_keys).
+namespace keys {
+ParamSpec real(std::string key, std::string unit, double lo, double hi, bool lo_open, std::string doc);
+ParamSpec positive(std::string key, std::string unit, std::string doc);  // (0, inf)
+ParamSpec nonneg(std::string key, std::string unit, std::string doc);    // [0, inf)
+ParamSpec integer(std::string key, double lo, double hi, std::string doc, bool identity = true);
+ParamSpec text(std::string key, std::vector<std::string> choices, std::string doc, bool identity = true);
+ParamSpec boolean(std::string key, std::string doc, bool identity = true);
+// The material keys of a table ("solid", or a kind's own material table).
+void add_material(std::vector<ParamSpec>& registry, const std::string& table);
+}  // namespace keys
 const ParamSpec* find_param_spec(std::string_view key);
 
 struct Param {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "engine/protocol.hpp"
 #include "engine/simulation.hpp"
 
 #ifndef HCA_GIT_DESCRIBE
@@ -38,10 +39,13 @@ void write_series_csv(const std::filesystem::path& path, const Series& s) {
   }
 }
 
-void write_profiles_csv(const std::filesystem::path& path, const std::vector<ProbeProfile>& ps) {
+void write_profiles_csv(const std::filesystem::path& path, const std::vector<ProbeProfile>& ps,
+                        const ProtocolSpec& spec) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write " + path.string());
-  const ProbeProfile names;
+  ProbeProfile names;  // the header of a run without profiles: the kind's reading names
+  names.strain_name = spec.strain_column;
+  names.stress_name = spec.stress_column;
   const ProbeProfile& first = ps.empty() ? names : ps.front();
   f << "label," << first.strain_name << "," << first.stress_name << "," << first.coordinate
     << ",pore_pressure_Pa,sigma_mean_Pa\n";
@@ -51,242 +55,328 @@ void write_profiles_csv(const std::filesystem::path& path, const std::vector<Pro
                                          p.stress, p.x[k], p.pressure[k], p.mean[k]);
 }
 
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// One run: the simulation, what the loop tracks between steps (peak, first failure, profiles,
+// snapshots, progress), and the parts a run is made of, each a named call of run_scene.
+class RunLoop {
+ public:
+  using clock = std::chrono::steady_clock;
+  RunLoop(const Scene& scene, const RunOptions& opt);
+  void print_stages() const;
+  void step_until_stop();
+  RunResult finish();
+
+ private:
+  void record_row();
+  void track_peak(const Reading& now);
+  void take_profiles(const Reading& now);
+  void track_failure(const Reading& now);
+  void report_progress(const Reading& now);
+  void take_snapshots(const Reading& now);
+  bool stopped(const Reading& now);  // sets status_ and message_
+  nlohmann::json outcomes() const;
+  void add_fluid_outcomes(RunResult& res);
+  void write_files(const RunResult& res) const;
+
+  const Scene& scene_;
+  const RunOptions& opt_;
+  Simulation sim_;
+  Protocol& protocol_;
+  const nlohmann::json derived_;
+  const std::vector<SeriesColumn> columns_;
+  Series series_;
+  std::int64_t every_ = 0;
+  const bool fluid_;
+  const std::uint32_t probe_;
+  const double mass0_;
+  double peak_ = 0, strain_at_peak_ = 0, first_failure_ = NAN, first_failure_strain_ = NAN;
+  double peak_probe_pressure_ = NAN, probe_pressure_at_peak_ = NAN;
+  std::string status_, message_;
+  std::vector<ProbeProfile> profiles_;
+  ProbeProfile at_peak_;
+  double next_profile_ = 0, next_profile_time_ = 0;
+  std::size_t next_listed_ = 0, next_snapshot_ = 0;  // the next of output.profile_strains, of the snapshots
+  FieldSnapshot peak_snapshot_;
+  bool peak_armed_ = false;  // a new peak was reached and not yet captured
+  double next_progress_ = 0, wall_ = 0;
+  clock::time_point t0_;
+};
+
+RunLoop::RunLoop(const Scene& scene, const RunOptions& opt)
+    : scene_(scene),
+      opt_(opt),
+      sim_(scene),
+      protocol_(sim_.protocol()),
+      derived_(sim_.derived()),
+      columns_(protocol_.series_columns(sim_)),
+      fluid_(scene.fluid.has_value()),
+      probe_(protocol_.probe_element()),
+      mass0_(fluid_ ? sim_.total_fluid_mass() : 0.0) {
+  every_ = scene.limits.series_every;
+  if (every_ <= 0) every_ = std::max<std::int64_t>(1, protocol_.steps_guess(sim_) / 1000);
+  series_.columns = {"time_s"};
+  for (const auto& c : columns_) series_.columns.push_back(c.name);
+  peak_probe_pressure_ = fluid_ ? sim_.elements().pore_pressure[probe_] : NAN;
+  probe_pressure_at_peak_ = peak_probe_pressure_;
+  at_peak_.label = "peak";
+  next_profile_ = scene.limits.profile_every_strain;
+  next_profile_time_ = scene.limits.profile_every_time;
+  next_progress_ = opt.progress_every_s;
+  t0_ = clock::now();
+}
+
+void RunLoop::print_stages() const {
+  if (!opt_.print_stages) return;
+  std::string st;
+  for (const auto& s : sim_.stages().names()) st += (st.empty() ? "" : " -> ") + s;
+  std::cerr << fmt::format("hca: {} elements, {} pairs, dt = {:.4g} s; stages: {}\n",
+                           sim_.elements().size(), sim_.pairs().size(), sim_.dt(), st);
+}
+
+void RunLoop::record_row() {
+  std::vector<double> row;
+  row.reserve(columns_.size() + 1);
+  row.push_back(sim_.time());
+  for (const auto& c : columns_) row.push_back(c.value(sim_));
+  series_.rows.push_back(std::move(row));
+}
+
+void RunLoop::track_peak(const Reading& now) {
+  if (now.stress > peak_) {
+    peak_armed_ = opt_.snapshot_at_peak && opt_.on_snapshot;
+    peak_ = now.stress;
+    strain_at_peak_ = now.strain;
+    at_peak_.strain = now.strain;
+    at_peak_.stress = now.stress;
+    protocol_.take_profile(sim_, at_peak_);
+    if (fluid_) probe_pressure_at_peak_ = sim_.elements().pore_pressure[probe_];
+  }
+  if (fluid_) peak_probe_pressure_ = std::max(peak_probe_pressure_, sim_.elements().pore_pressure[probe_]);
+}
+
+void RunLoop::take_profiles(const Reading& now) {
+  auto add_profile = [&](std::string label) {
+    ProbeProfile p;
+    p.label = std::move(label);
+    p.strain = now.strain;
+    p.stress = now.stress;
+    protocol_.take_profile(sim_, p);
+    profiles_.push_back(std::move(p));
+  };
+  const RunLimits& lim = scene_.limits;
+  if (lim.profile_every_strain > 0 && now.strain >= next_profile_) {
+    add_profile(fmt::format("strain_{:.6g}", next_profile_));
+    next_profile_ += lim.profile_every_strain;
+  }
+  while (next_listed_ < lim.profile_strains.size() && now.strain >= lim.profile_strains[next_listed_]) {
+    add_profile(fmt::format("strain_{:.6g}", lim.profile_strains[next_listed_]));
+    ++next_listed_;
+  }
+  if (lim.profile_every_time > 0 && sim_.time() >= next_profile_time_) {
+    add_profile(fmt::format("time_{:.6g}", next_profile_time_));
+    next_profile_time_ += lim.profile_every_time;
+  }
+}
+
+// The first broken pair's reading, and the field snapshot just past a peak.
+void RunLoop::track_failure(const Reading& now) {
+  if (std::isnan(first_failure_) && sim_.broken_pairs() > 0) {
+    first_failure_ = now.stress;
+    first_failure_strain_ = now.strain;
+  }
+  if (peak_armed_ && now.stress < (1 - 1e-3) * peak_) {
+    peak_snapshot_ = sim_.snapshot("peak");
+    peak_armed_ = false;
+  }
+}
+
+void RunLoop::report_progress(const Reading& now) {
+  const std::int64_t n = sim_.steps();
+  if (!opt_.on_progress || n % 256 != 0) return;
+  const double w = std::chrono::duration<double>(clock::now() - t0_).count();
+  if (w < next_progress_) return;
+  opt_.on_progress({now.strain, now.stress, sim_.time(), w, double(n) / w, n});
+  next_progress_ = w + opt_.progress_every_s;
+}
+
+void RunLoop::take_snapshots(const Reading& now) {
+  while (opt_.on_snapshot && next_snapshot_ < opt_.snapshot_strains.size() &&
+         now.strain >= opt_.snapshot_strains[next_snapshot_]) {
+    opt_.on_snapshot(sim_.snapshot(fmt::format("strain_{:.6g}", opt_.snapshot_strains[next_snapshot_])));
+    ++next_snapshot_;
+  }
+}
+
+// The generic stop criteria around the protocol's rule: unstable (non-finite state, runaway
+// energy), the protocol's stop, max_time, max_steps, the wall-time limit.
+bool RunLoop::stopped(const Reading& now) {
+  const std::int64_t n = sim_.steps();
+  if (n % 64 == 0 && (!sim_.state_finite() || !std::isfinite(now.stress))) {
+    status_ = "unstable";
+    message_ = fmt::format("non-finite state at step {} (t = {:.4g} s)", n, sim_.time());
+    return true;
+  }
+  // Runaway energy: the kinetic energy cannot exceed the work the loading put in (fracture only
+  // releases stored energy); 1.5x leaves room for the energy ledger's discretisation.
+  if (n % 64 == 0) {
+    const double ke = sim_.kinetic_energy(), input = std::abs(sim_.energy().external_work);
+    if (ke > 1.5 * input + 1e-6) {
+      status_ = "unstable";
+      message_ = fmt::format("runaway energy at step {} (t = {:.4g} s): kinetic {:.3g} J > 1.5 x "
+                             "the loading's work {:.3g} J", n, sim_.time(), ke, input);
+      return true;
+    }
+  }
+  const StopDecision d = protocol_.stop(sim_, now, {peak_, sim_.broken_pairs()});
+  if (d.stop) {
+    status_ = d.status;
+    message_ = d.message;
+    return true;
+  }
+  const RunLimits& lim = scene_.limits;
+  if (lim.max_time_s > 0 && sim_.time() >= lim.max_time_s) {
+    status_ = "max_time";  // the run's duration, not a strength (a fit leaves it out)
+    message_ = fmt::format("reached run.max_time = {} s", lim.max_time_s);
+    return true;
+  }
+  if (n >= lim.max_steps) {
+    status_ = "max_steps";
+    message_ = fmt::format("reached run.max_steps = {}", lim.max_steps);
+    return true;
+  }
+  if (lim.max_wall_s > 0 && n % 256 == 0 &&
+      std::chrono::duration<double>(clock::now() - t0_).count() > lim.max_wall_s) {
+    status_ = "timeout";
+    message_ = fmt::format("exceeded output.max_wall_s = {} s", lim.max_wall_s);
+    return true;
+  }
+  return false;
+}
+
+void RunLoop::step_until_stop() {
+  while (true) {
+    sim_.step();
+    protocol_.after_step(sim_);
+    const Reading now = protocol_.reading(sim_);
+    track_peak(now);
+    take_profiles(now);
+    track_failure(now);
+    if (sim_.steps() % every_ == 0) record_row();
+    report_progress(now);
+    take_snapshots(now);
+    if (stopped(now)) break;
+  }
+  wall_ = std::chrono::duration<double>(clock::now() - t0_).count();
+  record_row();
+  if (!peak_snapshot_.label.empty()) opt_.on_snapshot(std::move(peak_snapshot_));
+  if (opt_.on_snapshot) opt_.on_snapshot(sim_.snapshot("end"));
+}
+
+nlohmann::json RunLoop::outcomes() const {
+  const auto& en = sim_.energy();
+  const double ke = sim_.kinetic_energy();
+  const double balance = ke + en.internal_work + en.damping_work - en.external_work;
+  const double scale = std::max({std::abs(en.external_work), std::abs(en.internal_work), 1e-300});
+  const bool unstable = status_ == "unstable";
+  nlohmann::json o = {
+      {"status", status_},
+      {"stop_reason", message_},
+      {"strength_Pa", unstable ? nlohmann::json(nullptr) : num(peak_)},
+      {"strain_at_peak", unstable ? nlohmann::json(nullptr) : num(strain_at_peak_)},
+      {"first_failure_stress_Pa", num(first_failure_)},
+      {"first_failure_strain", num(first_failure_strain_)},
+      {"broken_pairs", sim_.broken_pairs()},
+      {"steps", sim_.steps()},
+      {"simulated_time_s", sim_.time()},
+      {"wall_s", wall_},
+      {"element_steps_per_s", double(sim_.elements().size()) * double(sim_.steps()) / wall_},
+      {"energy_balance_error", num(balance / scale)},
+  };
+  const nlohmann::json derived_o = protocol_.derived_outcomes(), protocol_o = protocol_.outcomes(sim_);
+  for (const auto& [k, v] : derived_o.items()) o[k] = v;
+  for (const auto& [k, v] : protocol_o.items()) o[k] = v;
+  return o;
+}
+
+// The fluid's outcomes; an "ok" whose pore pressures were not solved becomes fluid_unconverged.
+void RunLoop::add_fluid_outcomes(RunResult& res) {
+  const auto& fl = sim_.fluid_ledger();
+  const double mass = sim_.total_fluid_mass();
+  auto& o = res.outcomes;
+  o["peak_pore_pressure_centre_Pa"] = num(peak_probe_pressure_);
+  o["pore_pressure_centre_at_peak_Pa"] = num(probe_pressure_at_peak_);
+  o["fluid_mass_change_kg"] = mass - mass0_;
+  o["fluid_reservoir_inflow_kg"] = fl.reservoir_inflow_kg;
+  o["fluid_mass_balance_error"] = num((mass - mass0_ - fl.reservoir_inflow_kg) / std::max(mass0_, 1e-300));
+  o["desaturated_elements"] = fl.floored_elements;
+  o["desaturation_element_steps"] = fl.ever_floored;
+  const bool floored = fl.first_floor_time_s >= 0;
+  o["first_desaturation_time_s"] = floored ? nlohmann::json(fl.first_floor_time_s) : nlohmann::json(nullptr);
+  o["first_desaturation_x_m"] = floored ? nlohmann::json(fl.first_floor_x_m) : nlohmann::json(nullptr);
+  o["first_desaturation_y_m"] = floored ? nlohmann::json(fl.first_floor_y_m) : nlohmann::json(nullptr);
+  o["implicit_filtration_iterations"] = fl.implicit_iterations;
+  o["implicit_filtration_factorizations"] = fl.implicit_factorizations;
+  o["filtration_max_substeps"] = fl.max_substeps;
+  o["filtration_implicit_fallback_steps"] = fl.implicit_fallback_steps;
+  // events that must not pass unnoticed: counted and reported with the outcomes
+  o["filtration_unconverged_steps"] = fl.implicit_unconverged_steps;
+  o["pressure_no_root_element_steps"] = fl.pressure_no_root;
+  // an "ok" must be a trustworthy result: a run whose pore pressures were not solved ends as a
+  // named failure (fits select status ok), its numbers kept for inspection
+  if (status_ == "ok" && (fl.implicit_unconverged_steps > 0 || fl.pressure_no_root > 0)) {
+    status_ = res.status = "fluid_unconverged";
+    message_ = res.message = fmt::format(
+        "{} implicit filtration solves missed their tolerance and {} element pressure updates "
+        "had no root: the pore pressures are not trustworthy",
+        fl.implicit_unconverged_steps, fl.pressure_no_root);
+    o["status"] = status_;
+    o["stop_reason"] = message_;
+  }
+}
+
+void RunLoop::write_files(const RunResult& res) const {
+  if (opt_.out_dir.empty()) return;
+  std::filesystem::create_directories(opt_.out_dir);
+  write_series_csv(opt_.out_dir / "series.csv", res.series);
+  write_profiles_csv(opt_.out_dir / "profiles.csv", res.profiles, protocol_spec(scene_.kind));
+  // the summary last, written whole under a temporary name and renamed: a summary.json beside
+  // the other files is always this run's, complete
+  const auto summary = opt_.out_dir / "summary.json", tmp = opt_.out_dir / "summary.json.tmp";
+  {
+    std::ofstream f(tmp);
+    f << res.summary.dump(2) << "\n";
+    f.close();
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, summary);
+}
+
+RunResult RunLoop::finish() {
+  RunResult res;
+  res.status = status_;
+  res.message = message_;
+  res.outcomes = outcomes();
+  if (fluid_) add_fluid_outcomes(res);
+  res.summary = {{"run_id", run_id(scene_)},
+                 {"scene", scene_.resolved},
+                 {"derived", derived_},
+                 {"outcomes", res.outcomes},
+                 {"provenance", provenance()}};
+  if (!at_peak_.x.empty()) profiles_.push_back(at_peak_);
+  res.profiles = profiles_;
+  res.series = std::move(series_);
+  write_files(res);
+  return res;
+}
+
 }  // namespace
 
 RunResult run_scene(const Scene& scene, const RunOptions& opt) {
-  using clock = std::chrono::steady_clock;
-  Simulation sim(scene);
-  Protocol& protocol = sim.protocol();
-  const auto derived = sim.derived();
-  if (opt.print_stages) {
-    std::string st;
-    for (const auto& s : sim.stages().names()) st += (st.empty() ? "" : " -> ") + s;
-    std::cerr << fmt::format("hca: {} elements, {} pairs, dt = {:.4g} s; stages: {}\n",
-                             sim.elements().size(), sim.pairs().size(), sim.dt(), st);
-  }
-
-  std::int64_t every = scene.limits.series_every;
-  if (every <= 0) every = std::max<std::int64_t>(1, protocol.steps_guess(sim) / 1000);
-
-  RunResult res;
-  const std::vector<SeriesColumn> columns = protocol.series_columns(sim);
-  res.series.columns = {"time_s"};
-  for (const auto& c : columns) res.series.columns.push_back(c.name);
-  double peak = 0, strain_at_peak = 0, first_failure = NAN, first_failure_strain = NAN;
-  std::string status, message;
-  std::size_t next_snapshot = 0;
-  const auto t0 = clock::now();
-  const bool fluid = scene.fluid.has_value();
-  const std::uint32_t probe = protocol.probe_element();
-  const double mass0 = fluid ? sim.total_fluid_mass() : 0.0;
-  double peak_probe_pressure = fluid ? sim.elements().pore_pressure[probe] : NAN;
-  double probe_pressure_at_peak = peak_probe_pressure;
-  std::vector<ProbeProfile> profiles;
-  ProbeProfile at_peak;
-  at_peak.label = "peak";
-  const double profile_every = scene.limits.profile_every_strain;
-  double next_profile = profile_every;
-  const double profile_dt = scene.limits.profile_every_time;
-  double next_profile_time = profile_dt;
-  std::size_t next_listed = 0;  // the next of output.profile_strains
-
-  FieldSnapshot peak_snapshot;
-  bool peak_armed = false;  // a new peak was reached and not yet captured
-  double next_progress = opt.progress_every_s;
-
-  auto record = [&]() {
-    std::vector<double> row;
-    row.reserve(columns.size() + 1);
-    row.push_back(sim.time());
-    for (const auto& c : columns) row.push_back(c.value(sim));
-    res.series.rows.push_back(std::move(row));
-  };
-
-  while (true) {
-    sim.step();
-    protocol.after_step(sim);
-    const Reading now = protocol.reading(sim);
-    const double strain = now.strain, stress = now.stress;
-    if (stress > peak) {
-      peak_armed = opt.snapshot_at_peak && opt.on_snapshot;
-      peak = stress;
-      strain_at_peak = strain;
-      at_peak.strain = strain;
-      at_peak.stress = stress;
-      protocol.take_profile(sim, at_peak);
-      if (fluid) probe_pressure_at_peak = sim.elements().pore_pressure[probe];
-    }
-    if (fluid) peak_probe_pressure = std::max(peak_probe_pressure, sim.elements().pore_pressure[probe]);
-    auto add_profile = [&](std::string label) {
-      ProbeProfile p;
-      p.label = std::move(label);
-      p.strain = strain;
-      p.stress = stress;
-      protocol.take_profile(sim, p);
-      profiles.push_back(std::move(p));
-    };
-    if (profile_every > 0 && strain >= next_profile) {
-      add_profile(fmt::format("strain_{:.6g}", next_profile));
-      next_profile += profile_every;
-    }
-    while (next_listed < scene.limits.profile_strains.size() &&
-           strain >= scene.limits.profile_strains[next_listed]) {
-      add_profile(fmt::format("strain_{:.6g}", scene.limits.profile_strains[next_listed]));
-      ++next_listed;
-    }
-    if (profile_dt > 0 && sim.time() >= next_profile_time) {
-      add_profile(fmt::format("time_{:.6g}", next_profile_time));
-      next_profile_time += profile_dt;
-    }
-    if (std::isnan(first_failure) && sim.broken_pairs() > 0) {
-      first_failure = stress;
-      first_failure_strain = strain;
-    }
-    if (peak_armed && stress < (1 - 1e-3) * peak) {
-      peak_snapshot = sim.snapshot("peak");
-      peak_armed = false;
-    }
-    const std::int64_t n = sim.steps();
-    if (n % every == 0) record();
-    if (opt.on_progress && n % 256 == 0) {
-      const double w = std::chrono::duration<double>(clock::now() - t0).count();
-      if (w >= next_progress) {
-        opt.on_progress({strain, stress, sim.time(), w, double(n) / w, n});
-        next_progress = w + opt.progress_every_s;
-      }
-    }
-    while (opt.on_snapshot && next_snapshot < opt.snapshot_strains.size() &&
-           strain >= opt.snapshot_strains[next_snapshot]) {
-      opt.on_snapshot(sim.snapshot(fmt::format("strain_{:.6g}", opt.snapshot_strains[next_snapshot])));
-      ++next_snapshot;
-    }
-    if (n % 64 == 0 && (!sim.state_finite() || !std::isfinite(stress))) {
-      status = "unstable";
-      message = fmt::format("non-finite state at step {} (t = {:.4g} s)", n, sim.time());
-      break;
-    }
-    // Runaway energy: the kinetic energy cannot exceed the work the loading put in (fracture only
-    // releases stored energy); 1.5x leaves room for the energy ledger's discretisation.
-    if (n % 64 == 0) {
-      const double ke = sim.kinetic_energy(), input = std::abs(sim.energy().external_work);
-      if (ke > 1.5 * input + 1e-6) {
-        status = "unstable";
-        message = fmt::format("runaway energy at step {} (t = {:.4g} s): kinetic {:.3g} J > 1.5 x "
-                              "the loading's work {:.3g} J", n, sim.time(), ke, input);
-        break;
-      }
-    }
-    const StopDecision d = protocol.stop(sim, now, {peak, sim.broken_pairs()});
-    if (d.stop) {
-      status = d.status;
-      message = d.message;
-      break;
-    }
-    if (scene.limits.max_time_s > 0 && sim.time() >= scene.limits.max_time_s) {
-      status = "max_time";  // the run's duration, not a strength (a fit leaves it out)
-      message = fmt::format("reached run.max_time = {} s", scene.limits.max_time_s);
-      break;
-    }
-    if (n >= scene.limits.max_steps) {
-      status = "max_steps";
-      message = fmt::format("reached run.max_steps = {}", scene.limits.max_steps);
-      break;
-    }
-    if (scene.limits.max_wall_s > 0 && n % 256 == 0 &&
-        std::chrono::duration<double>(clock::now() - t0).count() > scene.limits.max_wall_s) {
-      status = "timeout";
-      message = fmt::format("exceeded output.max_wall_s = {} s", scene.limits.max_wall_s);
-      break;
-    }
-  }
-  const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-  record();
-  if (!peak_snapshot.label.empty()) opt.on_snapshot(std::move(peak_snapshot));
-  if (opt.on_snapshot) opt.on_snapshot(sim.snapshot("end"));
-
-  const auto& en = sim.energy();
-  const double ke = sim.kinetic_energy();
-  const double balance = ke + en.internal_work + en.damping_work - en.external_work;
-  const double scale = std::max({std::abs(en.external_work), std::abs(en.internal_work), 1e-300});
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  res.status = status;
-  res.message = message;
-  res.outcomes = {
-      {"status", status},
-      {"stop_reason", message},
-      {"strength_Pa", status == "unstable" ? nlohmann::json(nullptr) : num(peak)},
-      {"strain_at_peak", status == "unstable" ? nlohmann::json(nullptr) : num(strain_at_peak)},
-      {"first_failure_stress_Pa", num(first_failure)},
-      {"first_failure_strain", num(first_failure_strain)},
-      {"broken_pairs", sim.broken_pairs()},
-      {"steps", sim.steps()},
-      {"simulated_time_s", sim.time()},
-      {"wall_s", wall},
-      {"element_steps_per_s", double(sim.elements().size()) * double(sim.steps()) / wall},
-      {"energy_balance_error", num(balance / scale)},
-  };
-  const nlohmann::json derived_o = protocol.derived_outcomes(), protocol_o = protocol.outcomes(sim);
-  for (const auto& [k, v] : derived_o.items()) res.outcomes[k] = v;
-  for (const auto& [k, v] : protocol_o.items()) res.outcomes[k] = v;
-  if (fluid) {
-    const auto& fl = sim.fluid_ledger();
-    const double mass = sim.total_fluid_mass();
-    res.outcomes["peak_pore_pressure_centre_Pa"] = num(peak_probe_pressure);
-    res.outcomes["pore_pressure_centre_at_peak_Pa"] = num(probe_pressure_at_peak);
-    res.outcomes["fluid_mass_change_kg"] = mass - mass0;
-    res.outcomes["fluid_reservoir_inflow_kg"] = fl.reservoir_inflow_kg;
-    res.outcomes["fluid_mass_balance_error"] =
-        num((mass - mass0 - fl.reservoir_inflow_kg) / std::max(mass0, 1e-300));
-    res.outcomes["desaturated_elements"] = fl.floored_elements;
-    res.outcomes["desaturation_element_steps"] = fl.ever_floored;
-    res.outcomes["first_desaturation_time_s"] =
-        fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_time_s) : nlohmann::json(nullptr);
-    res.outcomes["first_desaturation_x_m"] =
-        fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_x_m) : nlohmann::json(nullptr);
-    res.outcomes["first_desaturation_y_m"] =
-        fl.first_floor_time_s >= 0 ? nlohmann::json(fl.first_floor_y_m) : nlohmann::json(nullptr);
-    res.outcomes["implicit_filtration_iterations"] = fl.implicit_iterations;
-    res.outcomes["implicit_filtration_factorizations"] = fl.implicit_factorizations;
-    res.outcomes["filtration_max_substeps"] = fl.max_substeps;
-    res.outcomes["filtration_implicit_fallback_steps"] = fl.implicit_fallback_steps;
-    // events that must not pass unnoticed: counted and reported with the outcomes
-    res.outcomes["filtration_unconverged_steps"] = fl.implicit_unconverged_steps;
-    res.outcomes["pressure_no_root_element_steps"] = fl.pressure_no_root;
-    // an "ok" must be a trustworthy result: a run whose pore pressures were not solved ends as a
-    // named failure (fits select status ok), its numbers kept for inspection
-    if (status == "ok" && (fl.implicit_unconverged_steps > 0 || fl.pressure_no_root > 0)) {
-      status = res.status = "fluid_unconverged";
-      message = res.message = fmt::format(
-          "{} implicit filtration solves missed their tolerance and {} element pressure updates "
-          "had no root: the pore pressures are not trustworthy",
-          fl.implicit_unconverged_steps, fl.pressure_no_root);
-      res.outcomes["status"] = status;
-      res.outcomes["stop_reason"] = message;
-    }
-  }
-  res.summary = {{"run_id", run_id(scene)},
-                 {"scene", scene.resolved},
-                 {"derived", derived},
-                 {"outcomes", res.outcomes},
-                 {"provenance", provenance()}};
-  if (!at_peak.x.empty()) profiles.push_back(at_peak);
-  res.profiles = profiles;
-  if (!opt.out_dir.empty()) {
-    std::filesystem::create_directories(opt.out_dir);
-    write_series_csv(opt.out_dir / "series.csv", res.series);
-    write_profiles_csv(opt.out_dir / "profiles.csv", profiles);
-    // the summary last, written whole under a temporary name and renamed: a summary.json beside
-    // the other files is always this run's, complete
-    const auto summary = opt.out_dir / "summary.json", tmp = opt.out_dir / "summary.json.tmp";
-    {
-      std::ofstream f(tmp);
-      f << res.summary.dump(2) << "\n";
-      f.close();
-      if (!f) throw std::runtime_error("cannot write " + tmp.string());
-    }
-    std::filesystem::rename(tmp, summary);
-  }
-  return res;
+  RunLoop run(scene, opt);
+  run.print_stages();
+  run.step_until_stop();
+  return run.finish();
 }
 
 }  // namespace hca

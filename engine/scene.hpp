@@ -6,6 +6,7 @@
 // InputError naming the key, its value and what is allowed. Physical consistency (E and K giving
 // nu in (-1, 0.5), W/d >= 4, ...) is checked here, at the edge; kernels only assert.
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -45,18 +46,21 @@ struct FluidParams {
   double feedback_gain = 0;             // g = K_fl a^2 beta_eff/(phi K) (rule "stress")
 };
 
-// velocity: the top platen row moves at V(t); stress: a traction on the top row's face; force: the
-// top platen is a rigid body under a servo-controlled force (engine/boundary.hpp)
-enum class LoadingMode { velocity, stress, force };
-
+// The loading every kind has: the nominal strain rate and the ramp to it. A kind's own loading
+// keys (the uniaxial mode and direction, the shear normal stress) are in its ProtocolParams.
 struct Loading {
-  LoadingMode mode = LoadingMode::velocity;
-  double target_stress_Pa = 0;     // stress and force modes: magnitude, in the loading sense
   double strain_rate_1_s = 1.0;
-  int sign = -1;              // -1 compression (top platen moves down), +1 tension
-  bool bonded_platens = false;
   double ramp_time_s = 0;     // resolved (default 5 H / c_P)
-  double normal_stress_Pa = 0;  // shear: sigma_N on the surfaces (compression positive)
+  // the kind says (ProtocolSpec::resolve): the test is driven at strain_rate_1_s, so mass scaling
+  // and the drained-limit shortcut, which compare with the loading time, apply
+  bool rate_driven = true;
+  double loading_time_s = 0;  // resolved: sigma_c / (E strain_rate) of the solid, the time to failure
+};
+
+// The parameters a kind owns (engine/protocols/<kind>.hpp derives its struct from this). Its
+// resolver fills them; only its protocol reads them.
+struct ProtocolParams {
+  virtual ~ProtocolParams() = default;
 };
 
 struct Numerics {
@@ -80,16 +84,15 @@ struct RunLimits {
 };
 
 struct Scene {
-  std::string kind = "uniaxial";
+  std::string kind;  // scene.kind (default: the first row of protocol_table())
   Plane plane = Plane::stress;
   std::uint64_t seed = 1;
   double width_m = 0.01, height_m = 0.02, element_size_m = 0.01 / 40;
   bool periodic_x = false;
   Material solid;
-  std::optional<Material> interface;  // shear: the layer's material (interface.* over solid.*)
-  double interface_width_m = 0;       // shear: L0 as given (the layer is a whole number of rows)
   std::optional<FluidParams> fluid;  // absent: a dry scene, no fluid state exists
   Loading loading;
+  std::shared_ptr<const ProtocolParams> protocol_params;  // the kind's own (never null after resolve)
   Numerics numerics;
   RunLimits limits;
   nlohmann::json resolved;  // every key → resolved value, sorted; what the run records
@@ -105,6 +108,10 @@ nlohmann::json identity_json(const Scene& scene);
 // Hex digest of the canonical identity JSON and kModelVersion.
 std::string run_id(const Scene& scene);
 std::string sha256_hex(const std::string& text);
+
+// The "stress" pore-volume rule's feedback gain g = K_fl a^2 beta_eff/(phi0 K) (model.md 6.1,
+// 11.13; beta_eff = 1 in plane strain, 1 - K/(lambda_L + 2G) in plane stress).
+double stress_rule_feedback_gain(const Material& m, Plane plane, double fluid_bulk_modulus_Pa);
 
 // P-wave speed of the plane closure (verification.md sec. 1) and the element-size based dt.
 double p_wave_speed(const Material& m, Plane plane);

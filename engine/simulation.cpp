@@ -40,7 +40,7 @@ std::vector<std::string> StageList::names() const {
 
 Simulation::Simulation(const Scene& scene, SimOptions options)
     : scene_(scene), options_(options) {
-  setup(make_hex_lattice(scene.width_m, scene.height_m, scene.element_size_m, scene.periodic_x));
+  setup(sample_lattice(scene));
 }
 
 Simulation::Simulation(const Scene& scene, Lattice lattice, SimOptions options)
@@ -50,7 +50,7 @@ Simulation::Simulation(const Scene& scene, Lattice lattice, SimOptions options)
 
 Simulation::Simulation(const Scene& scene, std::unique_ptr<Protocol> protocol, SimOptions options)
     : scene_(scene), options_(options) {
-  setup(make_hex_lattice(scene.width_m, scene.height_m, scene.element_size_m, scene.periodic_x),
+  setup(sample_lattice(scene),
         std::move(protocol));
 }
 

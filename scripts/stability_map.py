@@ -37,8 +37,9 @@ ENERGY_BOUND = 1e-2
 MASS_BOUND = 1e-12
 
 EVENT_COLUMNS = ("filtration_unconverged_steps", "pressure_no_root_element_steps")
-STOPS = ("max_strain", "max_steps", "max_time")
-FAILURES = ("unstable", "timeout", "error", "fluid_unconverged", "stage1_failure")
+# A status is read by its class (the store's status_class column, engine/protocol.hpp), never by
+# its name: "not_fitted" ended at a limit (a stop), "failed" is a named failure.
+STOP_CLASS, FAILED_CLASS = "not_fitted", "failed"
 
 
 def number(row, key):
@@ -54,10 +55,12 @@ def number(row, key):
 
 def classify(row):
     """(class, reason) of one results row."""
-    status = row.get("status", "")
-    if status in STOPS:
+    status, cls = row.get("status", ""), row.get("status_class")
+    if cls is None:
+        sys.exit("the store predates the status_class column: run `hca sweep` on it once (it migrates)")
+    if cls == STOP_CLASS:
         return "stop:" + status, row.get("message", "")
-    if status in FAILURES:
+    if cls == FAILED_CLASS:
         return "fail:" + status, row.get("message", "")
     if status in ("pending", "running"):
         return "UNFINISHED", status
@@ -241,7 +244,7 @@ def main():
     print(f"{len(rows)} runs: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     for label, pick in (("class ok", lambda r: r["class"] == "ok"),
                         ("status ok (any class)", lambda r: r["status"] == "ok"),
-                        ("every finished run", lambda r: r["status"] in ("ok",) + STOPS)):
+                        ("every finished run", lambda r: r["status"] == "ok" or r["status_class"] == STOP_CLASS)):
         worst = defaultdict(float)
         for r in filter(pick, rows):
             for key in ("energy_balance_error", "fluid_mass_balance_error"):

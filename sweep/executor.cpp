@@ -55,7 +55,7 @@ nlohmann::json to_json(const TaskResult& r) {
           {"status", r.status},        {"message", r.message},      {"outcomes", r.outcomes},
           {"columns", r.series.columns}, {"rows", r.series.rows},  {"wall_s", r.wall_s},
           {"fields_file", r.fields_file}, {"worker", r.worker},    {"provenance", r.provenance},
-          {"profiles", profiles_json(r.profiles)}};
+          {"profiles", profiles_json(r.profiles)}, {"derived", r.derived}};
 }
 
 TaskResult result_from_json(const nlohmann::json& j) {
@@ -77,6 +77,7 @@ TaskResult result_from_json(const nlohmann::json& j) {
   r.worker = j.at("worker").get<std::string>();
   r.provenance = j.at("provenance");
   if (j.contains("profiles")) r.profiles = profiles_from_json(j.at("profiles"));
+  if (j.contains("derived")) r.derived = j.at("derived");
   return r;
 }
 
@@ -102,6 +103,7 @@ TaskResult execute(const Study& st, const Point& point, const Task& task,
     r.status = res.status;
     r.message = res.message;
     r.outcomes = res.outcomes;
+    r.derived = res.summary.at("derived");
     r.series = std::move(res.series);
     r.profiles = res.profiles;
     if (st.fields && is_finished(r.status)) {

@@ -135,7 +135,7 @@ void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& 
       }
       for (const auto& [name, v] : s.fields) write_array(g.id, name, v.data(), v.size(), 1);
     }
-    // probe profiles: pore pressure and mean stress along the mid-height row
+    // probe profiles: pore pressure and mean stress along the protocol's probe line
     H5 proot{H5Gcreate2(file.id, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
     check(proot.id, "create /profiles");
     for (std::size_t k = 0; k < profiles.size(); ++k) {
@@ -143,8 +143,8 @@ void write_fields(const std::filesystem::path& h5, const std::vector<Snapshot>& 
       H5 g{H5Gcreate2(proot.id, fmt::format("{:04d}", k).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
       check(g.id, "create a profile group");
       attr_string(g.id, "label", p.label);
-      attr_double(g.id, "axial_strain", p.strain);
-      attr_double(g.id, "axial_stress_Pa", p.stress);
+      attr_double(g.id, p.strain_name.c_str(), p.strain);  // the protocol's reading names
+      attr_double(g.id, p.stress_name.c_str(), p.stress);
       write_array(g.id, "x", p.x.data(), p.x.size(), 1);
       write_array(g.id, "pore_pressure", p.pressure.data(), p.pressure.size(), 1);
       write_array(g.id, "sigma_mean", p.mean.data(), p.mean.size(), 1);

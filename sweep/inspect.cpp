@@ -14,6 +14,7 @@
 #include <set>
 
 #include "engine/params.hpp"
+#include "engine/protocol.hpp"
 #include "engine/run.hpp"
 #include "engine/scene.hpp"
 #include "engine/simulation.hpp"
@@ -239,6 +240,27 @@ int list_runs(const std::string& source, const std::string& db_opt) {
   return 0;
 }
 
+// The run's stage list as the store recorded it (runs.derived); a run recorded before the store
+// kept it (schema < 4) has it decided again from its stored scene, and says so.
+void print_stages(const Store& s, const std::string& run_id, const nlohmann::json& scene) {
+  if (s.has_column("runs", "derived")) {
+    Stmt q(s.db(), "SELECT derived FROM runs WHERE run_id = ?1");
+    q.bind(1, run_id);
+    if (q.step() && !q.is_null(0)) {
+      const auto d = nlohmann::json::parse(q.text(0));
+      std::cout << "stages: " << stage_text(d.value("stages", nlohmann::json())) << "\n";
+      return;
+    }
+  }
+  if (const auto sc = scene_from_resolved(scene, run_id)) {
+    const Simulation sim(*sc);
+    std::cout << "stages: " << stage_text(sim.derived().value("stages", nlohmann::json()))
+              << " (decided again from the stored scene: the store did not record them)\n";
+  } else {
+    std::cout << "stages: (not recorded, and cannot be decided again from the stored scene with this hca)\n";
+  }
+}
+
 int show_run(const std::string& target, const std::string& source, const std::string& db) {
   if (fs::is_directory(target)) return show_dir(target);
   const Found f = find_run(target, source, db);
@@ -272,13 +294,7 @@ int show_run(const std::string& target, const std::string& source, const std::st
     if (n > 8) pts += fmt::format("  ... ({} points in all)\n", n);
     std::cout << "points:\n" << pts;
   }
-  const auto sc = scene_from_resolved(scene, f.run_id);
-  if (sc) {
-    const Simulation sim(*sc);
-    std::cout << "stages: " << stage_text(sim.derived().value("stages", nlohmann::json())) << "\n";
-  } else {
-    std::cout << "stages: (cannot be decided again from the stored scene with this hca)\n";
-  }
+  print_stages(s, f.run_id, scene);
   std::vector<std::pair<std::string, std::string>> o;
   {
     Stmt q(s.db(), "SELECT name, value FROM outcomes WHERE run_id = ?1 ORDER BY name");
@@ -320,12 +336,13 @@ int export_series(const std::string& run, const std::string& source, const std::
                   const std::string& out) {
   const Found f = find_run(run, source, db);
   Store s(f.db, Store::Mode::read);
-  std::string status;
+  std::string status, kind;
   {
-    Stmt q(s.db(), "SELECT status FROM runs WHERE run_id = ?1");
+    Stmt q(s.db(), "SELECT status, scene FROM runs WHERE run_id = ?1");
     q.bind(1, f.run_id);
     q.step();
     status = q.text(0);
+    kind = nlohmann::json::parse(q.text(1)).value("scene.kind", protocol_table().front().kind);
   }
   bool study_stores_series = true;
   {
@@ -351,8 +368,9 @@ int export_series(const std::string& run, const std::string& source, const std::
     throw InputError(SourceLoc{f.db, 0, 0}, "run", f.run_id, why,
                      "`hca show " + f.run_id + "` gives its scene; `hca run` of that scene writes series.csv");
   }
-  // The engine's leading columns first, the others by name.
-  const std::vector<std::string> lead = {"time_s", "axial_strain", "axial_stress_Pa"};
+  // The engine's leading columns first (time, then the kind's reading), the others by name.
+  const ProtocolSpec& spec = protocol_spec(kind);
+  const std::vector<std::string> lead = {"time_s", spec.strain_column, spec.stress_column};
   std::sort(names.begin(), names.end(), [&](const std::string& a, const std::string& b) {
     const auto ia = std::find(lead.begin(), lead.end(), a) - lead.begin();
     const auto ib = std::find(lead.begin(), lead.end(), b) - lead.begin();

@@ -106,10 +106,7 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
 namespace {
 
 void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs) {
-  const std::string rank =
-      "CASE {0}.status WHEN 'ok' THEN 3 WHEN 'max_strain' THEN 3 WHEN 'max_steps' THEN 3 WHEN 'max_time' THEN 3 "
-      "WHEN 'timeout' THEN 2 WHEN 'unstable' THEN 2 WHEN 'error' THEN 2 WHEN 'fluid_unconverged' THEN 2 "
-      "WHEN 'stage1_failure' THEN 2 WHEN 'running' THEN 1 ELSE 0 END";
+  auto rank = [](const char* schema) { return status_rank_sql(std::string(schema) + ".status"); };
   for (const auto& in : inputs) {
     Stmt att(dst.db(), "ATTACH DATABASE ?1 AS src");
     att.bind(1, in);
@@ -153,10 +150,21 @@ void merge_into(Store& dst, const std::string& out, const std::vector<std::strin
         dst.exec(fmt::format(
             "CREATE TEMP TABLE better AS SELECT s.run_id FROM src.runs s LEFT JOIN main.runs m "
             "ON m.run_id = s.run_id WHERE m.run_id IS NULL OR ({}) > ({})",
-            fmt::format(fmt::runtime(rank), "s"), fmt::format(fmt::runtime(rank), "m")));
+            rank("s"), rank("m")));
         for (const char* t : {"outcomes", "series", "profiles", "runs"})
           dst.exec(fmt::format("DELETE FROM main.{} WHERE run_id IN (SELECT run_id FROM temp.better)", t));
-        for (const char* t : {"runs", "outcomes", "series"})
+        // runs by the input's own columns (a store before schema 4 has no status_class), whose class
+        // is then set from the status
+        std::string run_columns;
+        {
+          Stmt q(dst.db(), "SELECT name FROM pragma_table_info('runs', 'src') WHERE name != 'status_class'");
+          while (q.step()) run_columns += (run_columns.empty() ? "" : ", ") + q.text(0);
+        }
+        dst.exec(fmt::format("INSERT INTO main.runs ({0}) SELECT {0} FROM src.runs "
+                             "WHERE run_id IN (SELECT run_id FROM temp.better)", run_columns));
+        dst.exec("UPDATE main.runs SET status_class = " + status_class_sql("status") +
+                 " WHERE run_id IN (SELECT run_id FROM temp.better)");
+        for (const char* t : {"outcomes", "series"})
           dst.exec(fmt::format(
               "INSERT INTO main.{0} SELECT * FROM src.{0} WHERE run_id IN (SELECT run_id FROM temp.better)", t));
         // a shard written before schema 3 has no profiles table

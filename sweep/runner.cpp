@@ -425,7 +425,7 @@ int show_status(const std::string& study_file, const std::string& db_opt) {
                            : old->design_hash == d.hash ? "unchanged"
                                                         : "CHANGED since the sweep started (see `hca sweep --dry-run`)");
   for (const auto& [k, n] : count) std::cout << fmt::format("  {:<16} {}\n", k, n);
-  Stmt f(s.db(), "SELECT r.run_id, r.status, r.message FROM runs r WHERE r.status IN ('timeout','unstable','error','fluid_unconverged','stage1_failure')");
+  Stmt f(s.db(), "SELECT r.run_id, r.status, r.message FROM runs r WHERE r.status IN " + statuses_sql(StatusClass::failed));
   int shown = 0;
   while (f.step() && shown++ < 10) std::cout << fmt::format("  failed {} {}: {}\n", f.text(0), f.text(1), f.text(2));
   return 0;

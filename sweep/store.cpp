@@ -64,7 +64,16 @@ CREATE TABLE IF NOT EXISTS profiles (
   coordinate TEXT NOT NULL, position REAL, pore_pressure REAL, sigma_mean REAL,
   PRIMARY KEY (run_id, label, idx)) WITHOUT ROWID;
 )sql",
+    // 3 -> 4: the class of each run's status (finished, not_fitted, failed: engine/protocol.hpp),
+    // so that scripts read a status by its class (filled for the stored runs by migrate()); and
+    // the run's derived numerics (summary.json "derived": dt, the stage list, the layout), NULL for
+    // runs recorded before.
+    R"sql(
+ALTER TABLE runs ADD COLUMN status_class TEXT;
+ALTER TABLE runs ADD COLUMN derived TEXT;
+)sql",
 };
+constexpr std::size_t kStatusClassVersion = 4;  // the schema version that has runs.status_class
 
 // A file: URI for sqlite3_open_v2 (SQLITE_OPEN_URI): characters that end or escape a path are
 // percent-encoded.
@@ -96,6 +105,26 @@ std::string now_utc() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+std::string status_class_sql(const std::string& column) {
+  std::string sql = "CASE " + column;
+  for (const StatusSpec& st : run_statuses())
+    sql += fmt::format(" WHEN '{}' THEN '{}'", st.name, status_class_name(st.cls));
+  return sql + " ELSE NULL END";
+}
+
+std::string status_rank_sql(const std::string& column) {
+  std::string sql = "CASE " + column;
+  for (const StatusSpec& st : run_statuses())
+    sql += fmt::format(" WHEN '{}' THEN {}", st.name, st.cls == StatusClass::failed ? 2 : 3);
+  return sql + " WHEN 'running' THEN 1 ELSE 0 END";
+}
+
+std::string statuses_sql(StatusClass c) {
+  std::string sql;
+  for (const auto& name : statuses_of(c)) sql += fmt::format("{}'{}'", sql.empty() ? "(" : ", ", name);
+  return sql.empty() ? "('')" : sql + ")";
 }
 
 // ---- Stmt ----
@@ -254,6 +283,13 @@ Store::~Store() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
+bool Store::has_column(const std::string& table, const std::string& column) const {
+  Stmt q(db_, "SELECT COUNT(*) FROM pragma_table_info(?1) WHERE name = ?2");
+  q.bind(1, table).bind(2, column);
+  q.step();
+  return q.integer(0) > 0;
+}
+
 bool Store::table_exists(const std::string& schema, const std::string& table) const {
   Stmt q(db_, "SELECT COUNT(*) FROM " + schema + ".sqlite_master WHERE type = 'table' AND name = ?1");
   q.bind(1, table);
@@ -281,6 +317,7 @@ void Store::migrate() {
   for (auto ver = std::size_t(have); ver < kMigrations.size(); ++ver) {
     transaction([&] {
       exec(kMigrations[ver]);
+      if (ver + 1 == kStatusClassVersion) exec("UPDATE runs SET status_class = " + status_class_sql("status"));
       exec(fmt::format("PRAGMA user_version = {}", ver + 1));
     });
   }
@@ -358,7 +395,7 @@ void Store::end_session(int session) {
 
 void Store::mark_running(const std::vector<std::string>& ids, int session) {
   transaction([&] {
-    Stmt s(db_, "UPDATE runs SET status = 'running', started_at = ?1, session = ?2 WHERE run_id = ?3");
+    Stmt s(db_, "UPDATE runs SET status = 'running', status_class = NULL, started_at = ?1, session = ?2 WHERE run_id = ?3");
     for (const auto& id : ids) {
       s.bind(1, now_utc()).bind(2, std::int64_t(session)).bind(3, id);
       s.run();
@@ -419,7 +456,7 @@ void Store::record(const TaskResult& r, int session, bool store_series) {
     Stmt u(db_, R"(UPDATE runs SET status = ?1, message = ?2, wall_s = ?3, attempts = ?4,
                      session = ?5, finished_at = ?6, worker = ?7, threads = 1, code_version = ?8,
                      model_version = ?9, host = ?10, provenance = ?11, failed_outcomes = ?12,
-                     fields_file = ?13 WHERE run_id = ?14)");
+                     fields_file = ?13, status_class = ?15, derived = ?16 WHERE run_id = ?14)");
     const auto& pv = r.provenance;
     auto str = [&](const char* k) { return pv.contains(k) ? pv[k].get<std::string>() : std::string(); };
     u.bind(1, r.status).bind(2, r.message).bind(3, r.wall_s).bind(4, std::int64_t(r.task.attempt))
@@ -431,6 +468,9 @@ void Store::record(const TaskResult& r, int session, bool store_series) {
     if (r.fields_file.empty() || !good) u.bind_null(13);
     else u.bind(13, r.fields_file);
     u.bind(14, r.task.run_id);
+    if (const auto c = status_class(r.status)) u.bind(15, std::string(status_class_name(*c)));
+    else u.bind_null(15);
+    u.bind(16, r.derived.dump());
     u.run();
   });
 }

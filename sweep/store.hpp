@@ -65,6 +65,8 @@ class Store {
   void exec(const std::string& sql);
   // Whether `schema` (main, or an attached database) has a table of that name.
   bool table_exists(const std::string& schema, const std::string& table) const;
+  // Whether main.<table> has the column (a store of an older schema, opened to read, may not).
+  bool has_column(const std::string& table, const std::string& column) const;
   // BEGIN IMMEDIATE ... COMMIT around f (ROLLBACK if f throws).
   template <class F>
   void transaction(F&& f) {

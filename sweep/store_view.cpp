@@ -32,7 +32,7 @@ void Store::rebuild_view() {
     Stmt s(db_, "SELECT DISTINCT name FROM outcomes ORDER BY name");
     while (s.step()) outcomes.push_back(s.text(0));
   }
-  std::set<std::string> taken{"point", "run_id", "status", "message"};
+  std::set<std::string> taken{"point", "run_id", "status", "message", "status_class"};
   std::string sql = "CREATE VIEW results AS SELECT p.idx AS point, r.run_id AS run_id, r.status AS status";
   for (const auto& c : columns) {
     taken.insert(c);
@@ -44,6 +44,8 @@ void Store::rebuild_view() {
                        quote_str(o), quote_id(col));
   }
   sql += ",\n  r.message AS message";
+  // last, so that the columns before keep their places in an export (engine/protocol.hpp)
+  sql += ",\n  r.status_class AS status_class";
   sql += "\nFROM (SELECT MIN(idx) AS idx, run_id, params FROM points GROUP BY run_id) p"
          "\nJOIN runs r ON r.run_id = p.run_id ORDER BY p.idx";
   transaction([&] {

@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "engine/params.hpp"
+#include "engine/protocol.hpp"
 #include "sweep/inspect.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/store.hpp"
@@ -37,7 +38,9 @@ void add_cli(CLI::App& app) {
     c->add_option("--shard", a->shard,
                   "run only shard i of n (i/n, 0-based; default from SLURM_ARRAY_TASK_ID/COUNT)");
     c->add_flag("--force", a->force, "rerun every point, and replace a stored design that differs");
-    c->add_flag("--rerun-failed", a->rerun_failed, "rerun failed runs (timeout, unstable, error, fluid_unconverged, stage1_failure)");
+    std::string failed;
+    for (const auto& name : statuses_of(StatusClass::failed)) failed += (failed.empty() ? "" : ", ") + name;
+    c->add_flag("--rerun-failed", a->rerun_failed, "rerun failed runs (status class failed: " + failed + ")");
     c->add_option("--db", a->db, "database (default results/<study>/study.sqlite)");
     c->add_flag("-q,--quiet", a->quiet, "no progress output");
     c->callback([a] {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/protocol.hpp"
 #include "engine/run.hpp"
 
 namespace hca::sweep {
@@ -19,6 +20,7 @@ struct TaskResult {
   std::string status;   // engine status, or "error" when the run threw
   std::string message;
   nlohmann::json outcomes = nlohmann::json::object();
+  nlohmann::json derived = nlohmann::json::object();  // the run's derived numerics (summary.json "derived")
   Series series;
   std::vector<ProbeProfile> profiles;  // the run's probe profiles (engine RunResult::profiles)
   double wall_s = 0;        // wall time of the whole task (set-up, run, fields)
@@ -27,15 +29,23 @@ struct TaskResult {
   nlohmann::json provenance = nlohmann::json::object();
 };
 
-// Finished runs are skipped on resume; failed runs too unless --rerun-failed.
+// Finished runs (status class finished or not_fitted: engine/protocol.hpp) are skipped on resume;
+// failed runs too unless --rerun-failed. A status is read by its class, never by its name.
 inline bool is_finished(const std::string& s) {
-  return s == "ok" || s == "max_strain" || s == "max_steps" || s == "max_time";
+  const auto c = status_class(s);
+  return c && *c != StatusClass::failed;
 }
 // Named failures: the run ended, but its numbers are no result (fits select status ok).
 inline bool is_failed(const std::string& s) {
-  return s == "timeout" || s == "unstable" || s == "error" || s == "fluid_unconverged" ||
-         s == "stage1_failure";
+  const auto c = status_class(s);
+  return c && *c == StatusClass::failed;
 }
+// SQL: the class of the status in `column` (CASE ... END, NULL for pending and running), and a
+// rank of how much a run holds (finished or not fitted 3, failed 2, running 1, else 0) for merges.
+std::string status_class_sql(const std::string& column);
+std::string status_rank_sql(const std::string& column);
+// SQL: ('a', 'b', ...), the statuses of one class.
+std::string statuses_sql(StatusClass c);
 
 nlohmann::json to_json(const TaskResult& r);
 TaskResult result_from_json(const nlohmann::json& j);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numbers>
 
@@ -18,14 +19,67 @@ constexpr double kSettleKinetic = 1e-6;   // kinetic / stored energy
 constexpr double kSettleNormal = 1e-3;    // |sigma_N measured / target - 1|
 constexpr double kBandBroken = 0.9;       // broken fraction of a row gap's pairs: fracture
 constexpr double kInterfaceHardening = 2e9;  // h of the layer (docs/model.md: its uniaxial diagram)
-
-int odd_rows(double H, double d) {  // as make_hex_lattice: the odd count nearest H / (sqrt3/2 d)
-  const double spacing = std::sqrt(3.0) / 2 * d;
-  int r = int(std::lround(H / spacing));
-  if (r % 2 == 0) r += (H / spacing > r) ? 1 : -1;
-  return std::max(r, 3);
-}
+constexpr const char* kKind = "shear";
+constexpr const char* kStrain = "shear_strain";  // the reading's names
+constexpr const char* kStress = "shear_stress_Pa";
+constexpr const char* kStage1Failure = "stage1_failure";
 }  // namespace
+
+ProtocolSpec ShearProtocol::spec() {
+  return {kKind,
+          "constrained shear of a fluid-saturated interface layer between elastic blocks (paper sec. 4)",
+          Plane::strain,
+          {FluidFace::drained, FluidFace::impermeable, FluidFace::held},
+          {{kStage1Failure, StatusClass::failed,
+            "pairs broke while the normal stress was applied, before any shear: no shear strength"}},
+          kStrain,
+          kStress,
+          &add_keys,
+          &resolve_sample,
+          &solid_defaults,
+          "biot",
+          &resolve,
+          &derived_layout,
+          nullptr,  // the rectangle, periodic in x
+          &make};
+}
+
+const char* ShearProtocol::kind() const { return kKind; }
+
+const ShearParams& ShearParams::of(const Scene& scene) {
+  assert(scene.kind == kKind && scene.protocol_params);
+  return static_cast<const ShearParams&>(*scene.protocol_params);
+}
+
+void ShearProtocol::add_keys(std::vector<ParamSpec>& v) {
+  using namespace keys;
+  v.push_back(positive("sample.interface_width", "m",
+                       "shear: L0, the interface layer's width (default 0.052 L; rounded to whole "
+                       "rows)"));
+  v.push_back(nonneg("loading.normal_stress", "Pa",
+                     "shear: sigma_N pressed on the surfaces in stage 1 and held (default 41.7e6)"));
+  add_material(v, "interface");  // the layer; every key defaults to the solid's
+}
+
+ShearLayout ShearLayout::of(double height_m, double element_size_m, double interface_width_m) {
+  ShearLayout l;
+  l.rows = hex_lattice_rows(height_m, element_size_m);
+  const double spacing = std::sqrt(3.0) / 2 * element_size_m;  // Lattice::row_spacing()
+  l.layer_rows = std::max(1, int(std::lround(interface_width_m / spacing)));
+  l.first_layer_row = (l.rows - l.layer_rows) / 2;
+  l.width_fraction = double(l.layer_rows) / double(l.rows - 1);
+  return l;
+}
+
+nlohmann::json ShearProtocol::derived_layout(const nlohmann::json& r) {
+  const ShearLayout l = ShearLayout::of(r.at("sample.height").get<double>(), r.at("sample.element_size").get<double>(),
+                                        r.at("sample.interface_width").get<double>());
+  return {{"rows", l.rows},
+          {"interface_first_row", l.first_layer_row},
+          {"interface_rows", l.layer_rows},
+          {"interface_width_fraction", l.width_fraction},
+          {"interface_width_rounding", "round(L0 / row spacing), at least 1, centred"}};
+}
 
 void ShearProtocol::resolve_sample(SceneReader& g, Scene& s) {
   s.height_m = g.real("sample.height", 0.01);
@@ -51,38 +105,28 @@ Material ShearProtocol::solid_defaults() {
   return m;
 }
 
-std::pair<int, int> ShearProtocol::layer_rows(int rows, double row_spacing, double L0) {
-  const int n = std::max(1, int(std::lround(L0 / row_spacing)));
-  return {(rows - n) / 2, n};
-}
-
 void ShearProtocol::resolve(SceneReader& g, Scene& s) {
-  for (const char* key : {"loading.mode", "loading.target_stress", "loading.direction", "loading.platen"})
-    if (g.given(key))
-      throw InputError(g.where(key), key, "", "belongs to the uniaxial scene",
-                       "the shear scene's loading.normal_stress, loading.strain_rate, "
-                       "loading.ramp_time");
   s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
-  s.loading.normal_stress_Pa = g.real("loading.normal_stress", 41.7e6);
-  s.loading.sign = +1;
-  s.loading.bonded_platens = true;
+  auto params = std::make_shared<ShearParams>();
+  ShearParams& p = *params;
+  p.normal_stress_Pa = g.real("loading.normal_stress", 41.7e6);
   const double cp = p_wave_speed(s.solid, s.plane);
   const double scale = mass_scale(s.numerics.inertia_strain_rate_1_s, s.loading.strain_rate_1_s);
   s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp * std::sqrt(scale));
 
   const double spacing = std::sqrt(3.0) / 2 * s.element_size_m;
-  const int rows = odd_rows(s.height_m, s.element_size_m);
-  s.interface_width_m = g.real("sample.interface_width", 0.052 * s.height_m);
-  const double n_exact = s.interface_width_m / spacing;
+  const int rows = hex_lattice_rows(s.height_m, s.element_size_m);
+  p.interface_width_m = g.real("sample.interface_width", 0.052 * s.height_m);
+  const double n_exact = p.interface_width_m / spacing;
   if (std::lround(n_exact) < 1)
     throw InputError(g.where("sample.interface_width"), "sample.interface_width",
-                     fmt::format("{}", s.interface_width_m),
+                     fmt::format("{}", p.interface_width_m),
                      fmt::format("is under one row ({:.3g} row spacings of {:.4g} m)", n_exact, spacing),
                      fmt::format("at least {:.4g} m (half a row spacing rounds up to one row)",
                                  0.5 * spacing));
   if (std::lround(n_exact) > rows - 6)
     throw InputError(g.where("sample.interface_width"), "sample.interface_width",
-                     fmt::format("{}", s.interface_width_m),
+                     fmt::format("{}", p.interface_width_m),
                      fmt::format("leaves fewer than 3 rows per block ({} rows in all)", rows),
                      fmt::format("at most {:.4g} m", (rows - 6) * spacing));
 
@@ -91,7 +135,8 @@ void ShearProtocol::resolve(SceneReader& g, Scene& s) {
   layer.fracture = true;
   layer.pore_pressure_factor = 1.0;
   layer.hardening_modulus_Pa = kInterfaceHardening;
-  s.interface = read_material_table(g, "interface", layer);
+  p.interface = read_material_table(g, "interface", layer);
+  s.protocol_params = std::move(params);
 }
 
 std::unique_ptr<Protocol> ShearProtocol::make(const Scene& scene) {
@@ -99,21 +144,22 @@ std::unique_ptr<Protocol> ShearProtocol::make(const Scene& scene) {
 }
 
 std::uint16_t ShearProtocol::material_of(const Lattice& L, std::size_t i) const {
-  const auto [first, n] = layer_rows(L.rows, L.row_spacing(), scene_.interface_width_m);
-  return (L.row[i] >= first && L.row[i] < first + n) ? 1 : 0;
+  const ShearLayout l = ShearLayout::of(scene_.height_m, scene_.element_size_m, params_.interface_width_m);
+  assert(l.rows == L.rows);
+  return (L.row[i] >= l.first_layer_row && L.row[i] < l.first_layer_row + l.layer_rows) ? 1 : 0;
 }
 
 void ShearProtocol::setup(Simulation& sim) {
   const Lattice& L = sim.lattice();
-  std::tie(first_layer_row_, layer_row_count_) =
-      layer_rows(L.rows, L.row_spacing(), scene_.interface_width_m);
+  layout_ = ShearLayout::of(scene_.height_m, scene_.element_size_m, params_.interface_width_m);
+  assert(layout_.rows == L.rows);
   L_ = L.platen_distance();
   period_ = L.period_x;
   transit_s_ = L_ / sim.p_wave_speed();
   BoundaryGroup top, bottom;
   top.name = "top";
   bottom.name = "bottom";
-  const int mid = first_layer_row_ + layer_row_count_ / 2;
+  const int mid = layout_.first_layer_row + layout_.layer_rows / 2;
   double best = 1e300;
   for (std::size_t i = 0; i < L.size(); ++i) {
     if (L.row[i] == 0) bottom.elements.push_back(std::uint32_t(i));
@@ -126,7 +172,7 @@ void ShearProtocol::setup(Simulation& sim) {
   top.load_width_m = bottom.load_width_m = period_;
   top.love_arm_m = std::sqrt(3.0) / 4 * L.d;
   bottom.love_arm_m = -top.love_arm_m;
-  const double ramp = scene_.loading.ramp_time_s, sn = scene_.loading.normal_stress_Pa;
+  const double ramp = scene_.loading.ramp_time_s, sn = params_.normal_stress_Pa;
   const SmoothRamp smooth{0, ramp};
   // stage 1: servo surfaces pressing with sigma_N (force per width on the group, +y), held in x
   top.y = AxisDrive::servo([sn, smooth](double t) { return -sn * smooth(t); });
@@ -138,12 +184,12 @@ void ShearProtocol::setup(Simulation& sim) {
   bottom_ = sim.add_group(std::move(bottom));
   next_check_s_ = ramp + transit_s_;
   // the pairs across each internal row gap of the layer, for the band criterion
-  gap_pairs_.assign(std::max(0, layer_row_count_ - 1), {});
+  gap_pairs_.assign(std::max(0, layout_.layer_rows - 1), {});
   const auto& p = sim.pairs();
   for (std::size_t k = 0; k < p.size(); ++k) {
     const int lo = std::min(L.row[p.i[k]], L.row[p.j[k]]), hi = std::max(L.row[p.i[k]], L.row[p.j[k]]);
-    const int g = lo - first_layer_row_;
-    if (hi == lo + 1 && g >= 0 && g < layer_row_count_ - 1) gap_pairs_[g].push_back(std::uint32_t(k));
+    const int g = lo - layout_.first_layer_row;
+    if (hi == lo + 1 && g >= 0 && g < layout_.layer_rows - 1) gap_pairs_[g].push_back(std::uint32_t(k));
   }
 }
 
@@ -189,7 +235,7 @@ static nlohmann::json region_state(const Simulation& sim, int first, int n) {
 
 void ShearProtocol::start_shear(Simulation& sim) {
   const double t = sim.time(), ramp = scene_.loading.ramp_time_s;
-  stage1_ = region_state(sim, first_layer_row_, layer_row_count_);
+  stage1_ = region_state(sim, layout_.first_layer_row, layout_.layer_rows);
   stage1_["stage1_duration_s"] = t;
   stage1_["stage1_relaxation_transits"] = (t - ramp) / transit_s_;
   stage1_["stage1_settled"] = (t - ramp) / transit_s_ < kSettleMaxTransits;
@@ -230,7 +276,7 @@ void ShearProtocol::after_step(Simulation& sim) {
     next_check_s_ += transit_s_;
     const double relaxed = (sim.time() - scene_.loading.ramp_time_s) / transit_s_;
     const double ke = sim.kinetic_energy(), stored = std::abs(sim.energy().internal_work);
-    const double target = scene_.loading.normal_stress_Pa;
+    const double target = params_.normal_stress_Pa;
     const bool normal_ok =
         target == 0 || std::abs(normal_stress(sim) / target - 1) < kSettleNormal;
     if ((relaxed >= kSettleMinTransits && ke <= kSettleKinetic * stored + 1e-15 && normal_ok) ||
@@ -253,8 +299,8 @@ Reading ShearProtocol::reading(const Simulation& sim) const {
 
 std::vector<SeriesColumn> ShearProtocol::series_columns(const Simulation& sim) const {
   std::vector<SeriesColumn> c = {
-      {"shear_strain", [this](const Simulation& s) { return shear_strain(s); }},
-      {"shear_stress_Pa", [this](const Simulation& s) { return shear_stress(s); }},
+      {kStrain, [this](const Simulation& s) { return shear_strain(s); }},
+      {kStress, [this](const Simulation& s) { return shear_stress(s); }},
       {"normal_stress_Pa", [this](const Simulation& s) { return normal_stress(s); }},
       {"stage", [this](const Simulation&) { return double(stage_); }},
   };
@@ -268,7 +314,7 @@ std::vector<SeriesColumn> ShearProtocol::series_columns(const Simulation& sim) c
 }
 
 std::int64_t ShearProtocol::steps_guess(const Simulation& sim) const {
-  const Material& m = *scene_.interface;
+  const Material& m = params_.interface;
   const double gamma_guess = 1.5 * m.compressive_strength_Pa / m.shear_modulus_Pa;
   return std::int64_t((2 * scene_.loading.ramp_time_s + 10 * transit_s_) / sim.dt() +
                       gamma_guess / (scene_.loading.strain_rate_1_s * sim.dt()));
@@ -280,7 +326,7 @@ StopDecision ShearProtocol::stop(const Simulation&, const Reading& now, const Ru
   // a sample damaged before it is sheared has no shear strength to give (docs/model.md): e.g. an
   // undrained layer whose stage-1 pore pressure takes it past its Drucker-Prager strength
   if (stage1_broken_ > 0)
-    return {true, "stage1_failure",
+    return {true, kStage1Failure,
             fmt::format("{} pairs broke while the normal stress was applied (stage 1), before any "
                         "shear: no shear strength", stage1_broken_)};
   if (fractured_)
@@ -313,15 +359,10 @@ nlohmann::json ShearProtocol::outcomes(const Simulation&) const {
 
 nlohmann::json ShearProtocol::derived(const Simulation& sim) const {
   const Lattice& L = sim.lattice();
-  const auto [first, n] = layer_rows(L.rows, L.row_spacing(), scene_.interface_width_m);
-  return {{"rows", L.rows},
-          {"elements_per_row", L.per_row},
+  nlohmann::json j = derived_layout(scene_.resolved);
+  j.update(nlohmann::json{{"elements_per_row", L.per_row},
           {"period_m", L.period_x},
           {"height_between_surfaces_m", L.platen_distance()},
-          {"interface_first_row", first},
-          {"interface_rows", n},
-          {"interface_width_fraction", double(n) / double(L.rows - 1)},
-          {"interface_width_rounding", "round(L0 / row spacing), at least 1, centred"},
           {"ramp_time_s", scene_.loading.ramp_time_s},
           {"wave_transit_s", L.platen_distance() / sim.p_wave_speed()},
           {"shear_velocity_m_s", scene_.loading.strain_rate_1_s * L.platen_distance()},
@@ -329,7 +370,8 @@ nlohmann::json ShearProtocol::derived(const Simulation& sim) const {
                                       "{} of the stored energy, normal stress within {} of "
                                       "sigma_N; at most {} transits",
                                       kSettleMinTransits, kSettleKinetic, kSettleNormal,
-                                      kSettleMaxTransits)}};
+                                      kSettleMaxTransits)}});
+  return j;
 }
 
 // Profiles across the layer: pore pressure and mean stress averaged over each row, against y.
@@ -346,8 +388,8 @@ void ShearProtocol::take_profile(const Simulation& sim, ProbeProfile& p) const {
     c[r] += 1;
   }
   p.coordinate = "y_m";  // the row's mean height
-  p.strain_name = "shear_strain";
-  p.stress_name = "shear_stress_Pa";
+  p.strain_name = kStrain;
+  p.stress_name = kStress;
   p.x.resize(L.rows);
   p.pressure.resize(L.rows);
   p.mean.resize(L.rows);

@@ -31,19 +31,36 @@ namespace hca {
 
 struct SceneReader;
 
+// The shear kind's own parameters.
+struct ShearParams : ProtocolParams {
+  Material interface;              // the layer's material (interface.* over solid.*)
+  double interface_width_m = 0;    // L0 as given (the layer is a whole number of rows)
+  double normal_stress_Pa = 0;     // sigma_N on the surfaces (compression positive)
+  static const ShearParams& of(const Scene& scene);  // the scene must be of this kind
+};
+
+// The layer's place in the lattice, from H, d and L0 alone: rows = make_hex_lattice's row count,
+// the layer round(L0 / row spacing) rows (at least 1), centred; width fraction = layer rows over
+// the rows between the surfaces (rows - 1).
+struct ShearLayout {
+  int rows = 0, first_layer_row = 0, layer_rows = 0;
+  double width_fraction = 0;
+  static ShearLayout of(double height_m, double element_size_m, double interface_width_m);
+};
+
 class ShearProtocol : public Protocol {
  public:
-  explicit ShearProtocol(const Scene& scene) : scene_(scene) {}
+  explicit ShearProtocol(const Scene& scene) : scene_(scene), params_(ShearParams::of(scene)) {}
+  static ProtocolSpec spec();  // the kind's row of protocol_table()
+  static void add_keys(std::vector<ParamSpec>& registry);
   static void resolve_sample(SceneReader& reader, Scene& scene);
   static Material solid_defaults();
   static void resolve(SceneReader& reader, Scene& scene);
+  static nlohmann::json derived_layout(const nlohmann::json& resolved);
   static std::unique_ptr<Protocol> make(const Scene& scene);
-  // Rows of the layer for a lattice of `rows` rows at spacing s: round(L0 / s), at least 1,
-  // centred (first row, count).
-  static std::pair<int, int> layer_rows(int rows, double row_spacing, double L0);
 
-  const char* kind() const override { return "shear"; }
-  std::vector<Material> materials() const override { return {scene_.solid, *scene_.interface}; }
+  const char* kind() const override;
+  std::vector<Material> materials() const override { return {scene_.solid, params_.interface}; }
   std::uint16_t material_of(const Lattice& L, std::size_t i) const override;
   void setup(Simulation& sim) override;
   void after_step(Simulation& sim) override;
@@ -68,8 +85,9 @@ class ShearProtocol : public Protocol {
   bool layer_fractured(const Simulation& sim) const;
 
   Scene scene_;
+  ShearParams params_;
+  ShearLayout layout_;
   std::size_t top_ = 0, bottom_ = 0;
-  int first_layer_row_ = 0, layer_row_count_ = 0;
   std::uint32_t centre_ = 0;
   double L_ = 0, period_ = 0, transit_s_ = 0;
   int stage_ = 1;

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numbers>
 
@@ -13,6 +14,49 @@
 
 namespace hca {
 
+namespace {
+constexpr const char* kKind = "uniaxial";
+constexpr const char* kStrain = "axial_strain";  // the reading's names
+constexpr const char* kStress = "axial_stress_Pa";
+}
+
+ProtocolSpec UniaxialProtocol::spec() {
+  return {kKind,
+          "uniaxial compression or tension of a rectangular sample between platens (paper sec. 3)",
+          Plane::stress,
+          {FluidFace::drained, FluidFace::impermeable},
+          {},  // its statuses are the run loop's
+          kStrain,
+          kStress,
+          &add_keys,
+          &resolve_sample,
+          &solid_defaults,
+          "stress",
+          &resolve,
+          [](const nlohmann::json&) { return nlohmann::json::object(); },
+          nullptr,  // the rectangle
+          &make};
+}
+
+const char* UniaxialProtocol::kind() const { return kKind; }
+
+const UniaxialParams& UniaxialParams::of(const Scene& scene) {
+  assert(scene.kind == kKind && scene.protocol_params);
+  return static_cast<const UniaxialParams&>(*scene.protocol_params);
+}
+
+void UniaxialProtocol::add_keys(std::vector<ParamSpec>& v) {
+  using namespace keys;
+  v.push_back(text("loading.mode", {"velocity", "stress", "force"},
+                   "velocity-controlled platen, a traction on the top row, or a rigid platen under a "
+                   "servo-controlled force (stress and force: ramp, then hold)"));
+  v.push_back(positive("loading.target_stress", "Pa",
+                       "stress and force modes: the stress to reach and hold"));
+  v.push_back(text("loading.direction", {"compression", "tension"}, "sense of the platen motion"));
+  v.push_back(text("loading.platen", {"frictionless", "bonded"},
+                   "platen rows free in x (frictionless) or held in x (bonded)"));
+}
+
 void UniaxialProtocol::resolve_sample(SceneReader& g, Scene& s) {
   s.width_m = g.real("sample.width", 0.01);
   s.height_m = g.real("sample.height", 2 * s.width_m);
@@ -21,31 +65,30 @@ void UniaxialProtocol::resolve_sample(SceneReader& g, Scene& s) {
 }
 
 void UniaxialProtocol::resolve(SceneReader& g, Scene& s) {
-  for (const auto& [key, p] : g.set.values())
-    if (key.rfind("interface.", 0) == 0 || key == "loading.normal_stress" ||
-        key == "sample.interface_width")
-      throw InputError(p.where, key, to_string(p.value), "belongs to the shear scene",
-                       "scene.kind = \"shear\", or remove the key");
+  auto params = std::make_shared<UniaxialParams>();
+  UniaxialParams& u = *params;
   const std::string mode = g.text("loading.mode", "velocity");
-  s.loading.mode = mode == "stress"  ? LoadingMode::stress
-                   : mode == "force" ? LoadingMode::force
-                                     : LoadingMode::velocity;
-  if (s.loading.mode != LoadingMode::velocity) {
+  u.mode = mode == "stress"  ? LoadingMode::stress
+           : mode == "force" ? LoadingMode::force
+                             : LoadingMode::velocity;
+  s.loading.rate_driven = u.mode == LoadingMode::velocity;
+  if (u.mode != LoadingMode::velocity) {
     if (!g.given("loading.target_stress"))
       throw InputError(g.where("loading.mode"), "loading.target_stress", "",
                        fmt::format("loading.mode = \"{}\" needs the stress to hold", mode),
                        "a number > 0 Pa");
-    s.loading.target_stress_Pa = g.real("loading.target_stress", 0);
+    u.target_stress_Pa = g.real("loading.target_stress", 0);
     if (!g.given("run.max_time"))
       throw InputError(g.where("loading.mode"), "run.max_time", "",
                        fmt::format("a {}-controlled run needs its duration", mode),
                        "a number > 0 s");
   }
   s.loading.strain_rate_1_s = g.real("loading.strain_rate", 1.0);
-  s.loading.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
+  u.sign = g.text("loading.direction", "compression") == "compression" ? -1 : +1;
   // Platen rows follow the platen in y in both senses (they pull in tension); "bonded" also holds
   // them in x.
-  s.loading.bonded_platens = g.text("loading.platen", "frictionless") == "bonded";
+  u.bonded_platens = g.text("loading.platen", "frictionless") == "bonded";
+  s.protocol_params = std::move(params);
   const double cp = p_wave_speed(s.solid, s.plane);
   const double scale = mass_scale(s.numerics.inertia_strain_rate_1_s, s.loading.strain_rate_1_s);
   s.loading.ramp_time_s = g.real("loading.ramp_time", 5 * s.height_m / cp * std::sqrt(scale));
@@ -62,6 +105,7 @@ double UniaxialProtocol::platen_velocity_final(const Simulation& sim) const {
 void UniaxialProtocol::setup(Simulation& sim) {
   const Lattice& L = sim.lattice();
   const Loading& ld = scene_.loading;
+  const UniaxialParams& u = params_;
   BoundaryGroup top, bottom;
   top.name = "top";
   bottom.name = "bottom";
@@ -78,12 +122,12 @@ void UniaxialProtocol::setup(Simulation& sim) {
 
   // smooth (sinusoidal) ramp to the final platen velocity, traction or force; bottom fixed
   const SmoothRamp smooth{0, ld.ramp_time_s};
-  const AxisDrive x_drive = ld.bonded_platens ? AxisDrive::velocity([](double) { return 0.0; })
-                                              : AxisDrive::free_motion();
-  const double q = ld.target_stress_Pa * ld.sign;  // tension positive
-  switch (ld.mode) {
+  const AxisDrive x_drive = u.bonded_platens ? AxisDrive::velocity([](double) { return 0.0; })
+                                             : AxisDrive::free_motion();
+  const double q = u.target_stress_Pa * u.sign;  // tension positive
+  switch (u.mode) {
     case LoadingMode::velocity: {
-      const double V = platen_velocity_final(sim) * ld.sign;
+      const double V = platen_velocity_final(sim) * u.sign;
       top.y = AxisDrive::velocity([V, smooth](double t) { return V * smooth(t); });
       top.x = x_drive;
       break;
@@ -139,19 +183,19 @@ double UniaxialProtocol::strain_xx_mid(const Simulation& sim) const {
 }
 
 Reading UniaxialProtocol::reading(const Simulation& sim) const {
-  const double sign = scene_.loading.sign;
+  const double sign = params_.sign;
   return {sign * strain_yy(sim), sign * sigma_yy(sim)};
 }
 
 std::vector<SeriesColumn> UniaxialProtocol::series_columns(const Simulation& sim) const {
   std::vector<SeriesColumn> c = {
-      {"axial_strain", [this](const Simulation& s) { return reading(s).strain; }},
-      {"axial_stress_Pa", [this](const Simulation& s) { return reading(s).stress; }},
+      {kStrain, [this](const Simulation& s) { return reading(s).strain; }},
+      {kStress, [this](const Simulation& s) { return reading(s).stress; }},
       {"lateral_strain", [this](const Simulation& s) { return strain_xx_mid(s); }},
   };
   for (auto& col : common_series_columns()) c.push_back(std::move(col));
   const std::size_t top = top_;
-  const double sign = scene_.loading.sign;
+  const double sign = params_.sign;
   c.push_back({"platen_displacement_m", [top, sign](const Simulation& s) {
                  return sign * s.groups()[top].displacement_y_m;
                }});
@@ -215,20 +259,14 @@ nlohmann::json UniaxialProtocol::derived(const Simulation& sim) const {
   j["load_width_m"] = L.load_width();
   j["platen_velocity_m_s"] = platen_velocity_final(sim);
   j["ramp_time_s"] = scene_.loading.ramp_time_s;
-  if (scene_.fluid) {
-    const auto& f = *scene_.fluid;
-    const double k = scene_.solid.permeability_m2;
-    j["filtration_time_s"] =
-        k > 0 ? nlohmann::json(scene_.solid.porosity * f.viscosity_Pa_s * scene_.width_m *
-                               scene_.width_m / (4 * f.bulk_modulus_Pa * k))
-              : nlohmann::json(nullptr);
-  }
   return j;
 }
 
 void UniaxialProtocol::take_profile(const Simulation& sim, ProbeProfile& p) const {
   const auto& e = sim.elements();
   p.coordinate = "x_m";
+  p.strain_name = kStrain;
+  p.stress_name = kStress;
   p.x.resize(mid_row_.size());
   p.pressure.resize(mid_row_.size());
   p.mean.resize(mid_row_.size());

@@ -23,15 +23,30 @@ namespace hca {
 
 struct SceneReader;
 
+// velocity: the top platen row moves at V(t); stress: a traction on the top row's face; force: the
+// top platen is a rigid body under a servo-controlled force (engine/boundary.hpp)
+enum class LoadingMode { velocity, stress, force };
+
+// The uniaxial kind's own parameters (loading.mode, target_stress, direction, platen).
+struct UniaxialParams : ProtocolParams {
+  LoadingMode mode = LoadingMode::velocity;
+  double target_stress_Pa = 0;  // stress and force modes: magnitude, in the loading sense
+  int sign = -1;                // -1 compression (top platen moves down), +1 tension
+  bool bonded_platens = false;
+  static const UniaxialParams& of(const Scene& scene);  // the scene must be of this kind
+};
+
 class UniaxialProtocol : public Protocol {
  public:
-  explicit UniaxialProtocol(const Scene& scene) : scene_(scene) {}
+  explicit UniaxialProtocol(const Scene& scene) : scene_(scene), params_(UniaxialParams::of(scene)) {}
+  static ProtocolSpec spec();  // the kind's row of protocol_table()
+  static void add_keys(std::vector<ParamSpec>& registry);
   static void resolve_sample(SceneReader& reader, Scene& scene);
   static Material solid_defaults() { return Material{}; }
   static void resolve(SceneReader& reader, Scene& scene);
   static std::unique_ptr<Protocol> make(const Scene& scene);
 
-  const char* kind() const override { return "uniaxial"; }
+  const char* kind() const override;
   std::vector<Material> materials() const override { return {scene_.solid}; }
   void setup(Simulation& sim) override;
   Reading reading(const Simulation& sim) const override;
@@ -53,6 +68,7 @@ class UniaxialProtocol : public Protocol {
 
  private:
   Scene scene_;
+  UniaxialParams params_;
   std::size_t top_ = 0, bottom_ = 0;  // group indices
   std::vector<std::uint32_t> mid_row_;
   std::uint32_t centre_ = 0;

@@ -46,7 +46,7 @@ struct Curve {
 };
 inline Curve load_to(Simulation& sim, double strain, int every = 10) {
   Curve c;
-  const double s = sim.scene().loading.sign;
+  const double s = UniaxialParams::of(sim.scene()).sign;
   while (s * strain_yy(sim) < strain) {
     sim.step();
     if (sim.steps() % every == 0) {

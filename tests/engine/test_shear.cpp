@@ -91,7 +91,7 @@ TEST(Shear, DryBrittleLayerFailsWhereEq7Says) {
   const Scene s = shear_scene({"interface.plasticity=false"});
   const auto r = run_scene(s);
   ASSERT_EQ(r.status, "ok") << r.message;
-  const Material& m = *s.interface;
+  const Material& m = ShearParams::of(s).interface;
   const double expected = eq7_tau(41.7e6, m.poisson_ratio, m.strength_ratio, m.compressive_strength_Pa);
   const double tau_c = r.outcomes["strength_Pa"].get<double>();
   std::printf("dry layer: tau_c = %.4f MPa, eq. 7 %.4f MPa\n", tau_c / 1e6, expected / 1e6);
@@ -146,7 +146,7 @@ TEST(Shear, BadInputIsRefused) {
 // 0.8 sigma_c (Y0 = 21.7 MPa with beta = 0.57: 56 MPa) and fails at sigma_c after hardening with
 // h = 2 GPa (a plastic shear strain of 0.27%). Measured: 56.3 and 69.8 MPa; tolerance 1%.
 TEST(Shear, InterfaceUniaxialDiagramYieldsAtFourFifthsOfSigmaCAndFailsAtSigmaC) {
-  const Material m = *shear_scene({}).interface;
+  const Material m = ShearParams::of(shear_scene({})).interface;
   auto num = [](double v) { return std::to_string(v); };
   const Scene s = test::scene_of(
       {"sample.element_size=0.0005", "loading.strain_rate=25", "solid.plasticity=true",
