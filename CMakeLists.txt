@@ -61,6 +61,7 @@ endif()
 
 option(HCA_BUILD_FIT "Build fit/ (the strength-law fitter)" ON)
 option(HCA_BUILD_SWEEP "Build sweep/ (studies, store, scheduler)" ON)
+add_subdirectory(laws-common)  # below engine/ and fit/: both link it
 add_subdirectory(engine)
 if(HCA_BUILD_FIT)
   add_subdirectory(fit)

@@ -552,7 +552,7 @@ void collapse_write(ReportContext& c) {
     }
   c.md << "| seed reading | `elast_strength` | 1 | −1 | 0 | −½ | 1 | ⅔ | 1 |\n"
           "| seed reading | `alternative` | 2 | −3 | 0 | +½ | 1 | −1 | 1 |\n\n"
-          "K is the paper's modulus, 3 × the true bulk modulus (engine/laws/c_solid.hpp); the factor only moves x0. "
+          "K is the paper's modulus, 3 × the true bulk modulus (laws-common/hca/laws_common/c_solid.hpp); the factor only moves x0. "
           "The σc exponent follows from the constraint (its error from the covariance).\n\n";
 
   // verdict on the main ranking (peak, eq. 11)

@@ -5,4 +5,4 @@ add_library(hca_engine STATIC
 target_include_directories(hca_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hca_engine PRIVATE HCA_GIT_DESCRIBE="${HCA_GIT_DESCRIBE}")
 target_link_libraries(hca_engine PUBLIC fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP
-                      Eigen3::Eigen PRIVATE OpenSSL::Crypto)
+                      Eigen3::Eigen PRIVATE hca_laws_common OpenSSL::Crypto)

@@ -18,4 +18,5 @@ target_include_directories(hca_fit PUBLIC "${HCA_FIT_ROOT}")
 # The plot command runs ${HCA_SOURCE_DIR}/scripts/plot_fit.py (same as CMAKE_SOURCE_DIR in the project build).
 target_compile_definitions(hca_fit PRIVATE HCA_SOURCE_DIR="${HCA_FIT_ROOT}")
 target_compile_features(hca_fit PUBLIC cxx_std_20)
-target_link_libraries(hca_fit PUBLIC NLopt::nlopt GSL::gsl fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(hca_fit PUBLIC NLopt::nlopt GSL::gsl fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
+                      PRIVATE hca_laws_common)

@@ -10,11 +10,11 @@
 
 #include <fmt/format.h>
 
-#include "engine/laws/c_solid.hpp"
 #include "fit/collapse.hpp"
 #include "fit/error.hpp"
 #include "fit/laws.hpp"
 #include "fit/report.hpp"
+#include "hca/laws_common/c_solid.hpp"
 
 namespace hca::fit {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
-#include "engine/laws/c_solid.hpp"
 #include "fit/error.hpp"
 #include "fit/laws.hpp"
+#include "hca/laws_common/c_solid.hpp"
 
 namespace hca::fit {
 namespace {
@@ -25,8 +25,8 @@ struct Reading {
 };
 // eq. 12, best reading: C_elast = E a phi0^(2/3) / K, C_strength = b / sqrt(sigma_c)           [Pa^-1/2]
 // eq. 12, alternative:  C_elast = E^2 a / (phi0 K^3), C_strength = b sqrt(sigma_c)             [Pa^-1/2]
-// K is the paper's modulus, 3 x the true bulk modulus (engine/laws/c_solid.hpp: one convention
-// for the engine's c_solid_* outcomes and this fitter).
+// K is the paper's modulus, 3 x the true bulk modulus (laws-common/hca/laws_common/c_solid.hpp: one
+// convention for the engine's c_solid_* outcomes and this fitter).
 const std::array<Reading, 2> kReadings = {{
     {"elast_strength", "E a phi0^(2/3) / K * b / sqrt(sigma_c)", {1.0, 1.0, 2.0 / 3.0, -1.0, 1.0, -0.5}},
     {"alternative", "E^2 a / (phi0 K^3) * b sqrt(sigma_c)", {2.0, 1.0, -1.0, -3.0, 1.0, 0.5}},

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/laws/c_solid.hpp"
 #include "engine/scene_reader.hpp"
 #include "engine/simulation.hpp"
+#include "hca/laws_common/c_solid.hpp"
 
 namespace hca {
 

@@ -9,6 +9,7 @@
 #include "engine/laws/pair_elastic.hpp"
 #include "engine/laws/plane_closure.hpp"
 #include "engine/material.hpp"
+#include "hca/laws_common/c_solid.hpp"
 
 using namespace hca;
 
@@ -102,6 +103,21 @@ TEST(Nikolaevskiy, PlaneStressScalesToSurface) {
   const auto r = rule.plane_stress(-20e6, 60e6 / std::sqrt(3.0), 0);
   ASSERT_TRUE(r.yielded);
   EXPECT_NEAR(r.M * 60e6, std::sqrt(3.0) * 20e6, 1e-6);  // uniaxial: sigma = sqrt(3) Y
+}
+
+// eq. 12 with K_seed = 3 K_b (laws-common/hca/laws_common/c_solid.hpp), at E = 15 GPa, a = 0.65,
+// phi0 = 1/8 (phi0^(2/3) = 1/4), K_b = 12.5 GPa (K_seed = 37.5 GPa), b = 1, sigma_c = 100 MPa:
+//   main:        15e9 x 0.65 x 1/4 / 37.5e9 x 1 / 1e4               = 0.065 / 1e4 = 6.5e-6 Pa^-1/2
+//   alternative: 15e9^2 x 0.65 / (1/8 x 37.5e9^3) x 1 x 1e4         = (1664/75) 1e-8 Pa^-1/2
+TEST(CSolid, BothReadingsWithTheSeedModulus) {
+  EXPECT_DOUBLE_EQ(law::CSolid::seed_bulk_modulus(12.5e9), 37.5e9);
+  EXPECT_NEAR(law::CSolid::main(15e9, 0.65, 0.125, 12.5e9, 1.0, 100e6), 6.5e-6, 1e-12 * 6.5e-6);
+  EXPECT_NEAR(law::CSolid::alternative(15e9, 0.65, 0.125, 12.5e9, 1.0, 100e6), 1664.0 / 75 * 1e-8,
+              1e-12 * 2.2e-7);
+  // b scales both; sigma_c enters as 1/sqrt (main) and sqrt (alternative)
+  EXPECT_NEAR(law::CSolid::main(15e9, 0.65, 0.125, 12.5e9, 0.5, 400e6), 6.5e-6 / 4, 1e-12 * 6.5e-6);
+  EXPECT_NEAR(law::CSolid::alternative(15e9, 0.65, 0.125, 12.5e9, 0.5, 400e6), 1664.0 / 75 * 1e-8,
+              1e-12 * 2.2e-7);
 }
 
 TEST(CoulombContact, CompressionOnlyWithFriction) {

@@ -15,9 +15,11 @@ Exempt, with the reason:
   * implicit_filtration_iterations: solver work, not a result (the implicit filtration's CG is
     preconditioned by a kept Cholesky factorization since the golden files were written: about
     20x fewer iterations to the same tolerance);
-  * c_solid_*, a_fluid_c_solid_*: their modulus convention is a choice, checked against
-    engine/laws/c_solid.hpp in tests/fit (the engine's convention did not change, so they still
-    agree; listed so that a deliberate change of convention moves only them);
+  * c_solid_*, a_fluid_c_solid_*: their modulus convention is a choice, that of
+    laws-common/hca/laws_common/c_solid.hpp (shared by the engine and the fitter; tested at
+    hand-computed points by CSolid.* in tests/engine/test_laws.cpp; the engine's convention did
+    not change, so they still agree; listed so that a deliberate change of convention moves only
+    them);
   * series columns that did not exist before are ignored (new columns may be added).
 
 Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN; about 40 s on 2 cores.

@@ -1,7 +1,8 @@
 #pragma once
 // The skeleton factor C_solid of the paper's eq. 12 (model.md sec. 8), in both readings, with one
-// modulus convention for the engine and the fitter: eq. 12 is evaluated as printed, with the
-// paper's "K", which is 3 x the true drained bulk modulus K_b (model.md 3.2, 10.1):
+// modulus convention for the engine (its c_solid_* outcomes) and the fitter (fit/collapse.cpp,
+// fit/c_solid_form.cpp), which is why it lives here, below both: eq. 12 is evaluated as printed,
+// with the paper's "K", which is 3 x the true drained bulk modulus K_b (model.md 3.2, 10.1):
 //
 //   K_seed = 3 K_b
 //   main reading:        C = E a phi0^(2/3) / K_seed * b / sqrt(sigma_c)        [Pa^-1/2]
