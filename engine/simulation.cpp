@@ -110,7 +110,8 @@ void Simulation::setup(Lattice lattice, std::unique_ptr<Protocol> protocol) {
   for (std::size_t i = 0; i < N; ++i) e_.inertia[i] = e_.mass[i] * d_eq2 / 8;
   e_.group.assign(N, kNoGroup);
   for (const auto& m : materials_) {
-    ElementLaws L{law::PlaneStrainClosure(m), law::PlaneStressClosure(m), m.many_body_c,
+    ElementLaws L{law::PlaneStrainClosure{m.bulk_modulus_Pa, m.many_body_c},
+                  law::PlaneStressClosure{m.k_plane_stress_Pa}, m.many_body_c,
                   law::PoreFluidElement{},
                   law::Nikolaevskiy{m.shear_modulus_Pa, m.bulk_modulus_Pa, m.internal_friction,
                                     m.dilatancy, m.yield_stress_Pa, m.hardening_modulus_Pa},

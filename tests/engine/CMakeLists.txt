@@ -12,7 +12,7 @@ target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE
 # test: CMake 3.25's gtest_discover_tests cannot pass a list-valued property (LABELS "a;b" arrives
 # as LABELS a b), so these entries carry their kind, not the area.
 set(HCA_ENGINE_UNIT_SUITES
-    "BadInput.*:Identity.*:CoulombContact.*:CSolid.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:StressInvariants.*:PoreFluidLaw.*")
+    "BadInput.*:Identity.*:CoulombContact.*:CSolid.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:PlaneClosure.*:StressInvariants.*:PoreFluidLaw.*")
 gtest_discover_tests(engine_tests TEST_FILTER "${HCA_ENGINE_UNIT_SUITES}"
                      DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 gtest_discover_tests(engine_tests TEST_FILTER "-${HCA_ENGINE_UNIT_SUITES}"

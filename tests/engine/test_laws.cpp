@@ -105,6 +105,18 @@ TEST(Nikolaevskiy, PlaneStressScalesToSurface) {
   EXPECT_NEAR(r.M * 60e6, std::sqrt(3.0) * 20e6, 1e-6);  // uniaxial: sigma = sqrt(3) Y
 }
 
+// The closures take plain numbers (ElementLaws builds them from the material's fields).
+TEST(PlaneClosure, PlaneStrainMeanAndOutOfPlaneIncrement) {
+  const law::PlaneStrainClosure cl{12.5e9, 0.8};
+  EXPECT_DOUBLE_EQ(cl.d_mean(-1e-4), -1.25e6);  // K tr2 = 12.5 GPa x (-1e-4)
+  EXPECT_DOUBLE_EQ(cl.d_zz(-1.25e6), -1e6);     // c d sigma_mean = 0.8 x (-1.25 MPa)
+}
+
+TEST(PlaneClosure, PlaneStressMeanIncrement) {
+  const law::PlaneStressClosure cl{8e9};
+  EXPECT_DOUBLE_EQ(cl.d_mean(2.5e-4), 2e6);  // K_ps tr2 = 8 GPa x 2.5e-4
+}
+
 // eq. 12 with K_seed = 3 K_b (laws-common/hca/laws_common/c_solid.hpp), at E = 15 GPa, a = 0.65,
 // phi0 = 1/8 (phi0^(2/3) = 1/4), K_b = 12.5 GPa (K_seed = 37.5 GPa), b = 1, sigma_c = 100 MPa:
 //   main:        15e9 x 0.65 x 1/4 / 37.5e9 x 1 / 1e4               = 0.065 / 1e4 = 6.5e-6 Pa^-1/2
