@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "fit/error.hpp"
+#include "fit/laws.hpp"
 
 namespace hca::fit {
 
@@ -17,17 +18,11 @@ std::vector<double> log_grid(double lo, double hi, int n) {
 
 namespace {
 
-constexpr std::size_t kTau0 = 0, kTau1 = 1, kTau2 = 2, kC1 = 3, kC2 = 4, kP = 5;  // parameter order (fit/laws.cpp)
+constexpr std::size_t kTau0 = 0, kTau1 = 1, kTau2 = 2, kC1 = 3, kC2 = 4, kP = 5;  // parameter order (Shear, fit/laws.hpp)
 // The identifiability rule (eq15_identifiability_rule() says it in words): the 95 % bootstrap interval
 // of a level narrower than kLevelWidth of the data's range, of c1, c2 and A'_crit narrower than a
 // factor kLogWidth, of p narrower than kExponentWidth of p.
 constexpr double kLevelWidth = 0.2, kLogWidth = 10, kExponentWidth = 0.5;
-
-// eq. 15 at x (fit/laws.cpp's Shear::eval)
-double eval15(const std::vector<double>& th, double x) {
-  const double sig = 1.0 / (1.0 + std::pow(th[kC1] * x, -th[kP]));
-  return th[kTau0] + th[kTau1] * sig + th[kTau2] * std::exp(-th[kC2] * x);
-}
 
 }  // namespace
 
@@ -36,7 +31,7 @@ double eq15_interior_minimum(const std::vector<double>& th, double lo, double hi
   std::size_t best = 0;
   std::vector<double> v(g.size());
   for (std::size_t i = 0; i < g.size(); ++i) {
-    v[i] = eval15(th, g[i]);
+    v[i] = Shear::eval(g[i], th.data());  // eq. 15, the fit's own definition (fit/laws.cpp)
     if (v[i] < v[best]) best = i;
   }
   if (best == 0 || best + 1 == g.size()) return NAN;

@@ -105,7 +105,7 @@ std::vector<ParamSpec> DilatancySum::specs(const std::vector<double>& x, const s
             expo("q", 0.01, 5.0, 0.5)};
 }
 
-// tau_c = tau0 + tau1 / (1 + (c1 A')^(-p)) + tau2 exp(-c2 A')
+// tau_c = tau0 + tau1 / (1 + (c1 A')^(-p)) + tau2 exp(-c2 A'), with (c1 A')^(-p) = exp(-p ln(c1 A'))
 double Shear::eval(double x, const double* th) {
     const double sig = 1.0 / (1.0 + std::exp(-th[5] * std::log(th[3] * x)));
     return th[0] + th[1] * sig + th[2] * std::exp(-th[4] * x);

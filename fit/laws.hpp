@@ -32,6 +32,7 @@ struct DilatancySum {
 
 /// eq. 15:  tau_c = tau0 + tau1 / (1 + (c1 A')^(-p)) + tau2 exp(-c2 A')
 /// limits: A' -> inf gives tau0 + tau1, A' -> 0 gives tau0 + tau2. c1, c2 [1/Pa] in log10 space.
+/// The one definition of eq. 15: the fit (`shear`) and eq15_interior_minimum (fit/eq15.cpp) call it.
 struct Shear {
     static double eval(double x, const double* th);  // th = {tau0, tau1, tau2, c1, c2, p}
     static std::vector<ParamSpec> specs(const std::vector<double>& x, const std::vector<double>& y);
