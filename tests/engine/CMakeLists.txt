@@ -27,3 +27,16 @@ set_tests_properties(cli_bad_input PROPERTIES LABELS "engine;unit")
 add_test(NAME parameters_doc_current
          COMMAND sh -c "$<TARGET_FILE:hca> params --markdown | diff -u ${PROJECT_SOURCE_DIR}/docs/parameters.md -")
 set_tests_properties(parameters_doc_current PROPERTIES LABELS "engine;unit")
+
+# The layering rules of ARCHITECTURE.md on the sources (engine/ and fit/ include nothing above them,
+# a law takes plain numbers; app/'s raw SQL check is written but off until the report query API).
+find_program(HCA_LAYERING_PYTHON NAMES python3)
+if(HCA_LAYERING_PYTHON)
+  add_test(NAME layering_includes
+           COMMAND ${HCA_LAYERING_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+  # the checker itself: each planted violation on a scratch copy is found
+  add_test(NAME layering_includes_bites
+           COMMAND ${HCA_LAYERING_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_layering_bites.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(layering_includes layering_includes_bites PROPERTIES LABELS "engine;unit"
+                       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
