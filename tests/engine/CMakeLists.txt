@@ -4,7 +4,7 @@ add_executable(engine_tests
   test_materials.cpp test_force_mode.cpp test_mandel_closed_form.cpp test_post_failure.cpp
   test_shear.cpp test_levers.cpp)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(engine_tests PRIVATE hca_engine GTest::gtest_main)
+target_link_libraries(engine_tests PRIVATE hca_engine hca_laws_common GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Labels (docs/reliability.md): `unit` = the laws, the parameter registry and bad input, each test
 # well under a second; everything else runs the engine on a sample (`physics`; `slow` when one test
@@ -12,7 +12,7 @@ target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE
 # test: CMake 3.25's gtest_discover_tests cannot pass a list-valued property (LABELS "a;b" arrives
 # as LABELS a b), so these entries carry their kind, not the area.
 set(HCA_ENGINE_UNIT_SUITES
-    "BadInput.*:Identity.*:CoulombContact.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:StressInvariants.*:PoreFluidLaw.*")
+    "BadInput.*:Identity.*:CoulombContact.*:CSolid.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:PlaneClosure.*:StressInvariants.*:PoreFluidLaw.*")
 gtest_discover_tests(engine_tests TEST_FILTER "${HCA_ENGINE_UNIT_SUITES}"
                      DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 gtest_discover_tests(engine_tests TEST_FILTER "-${HCA_ENGINE_UNIT_SUITES}"
@@ -27,3 +27,16 @@ set_tests_properties(cli_bad_input PROPERTIES LABELS "engine;unit")
 add_test(NAME parameters_doc_current
          COMMAND sh -c "$<TARGET_FILE:hca> params --markdown | diff -u ${PROJECT_SOURCE_DIR}/docs/parameters.md -")
 set_tests_properties(parameters_doc_current PROPERTIES LABELS "engine;unit")
+
+# The layering rules of ARCHITECTURE.md on the sources (engine/ and fit/ include nothing above them,
+# a law takes plain numbers; app/'s raw SQL check is written but off until the report query API).
+find_program(HCA_LAYERING_PYTHON NAMES python3)
+if(HCA_LAYERING_PYTHON)
+  add_test(NAME layering_includes
+           COMMAND ${HCA_LAYERING_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+  # the checker itself: each planted violation on a scratch copy is found
+  add_test(NAME layering_includes_bites
+           COMMAND ${HCA_LAYERING_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_layering_bites.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(layering_includes layering_includes_bites PROPERTIES LABELS "engine;unit"
+                       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
