@@ -8,6 +8,7 @@ add_library(hca_sweep STATIC
   design.cpp
   store.cpp
   store_view.cpp
+  query.cpp
   fits.cpp
   merge.cpp
   fields.cpp

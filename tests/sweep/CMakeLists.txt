@@ -1,6 +1,6 @@
 # Tests of sweep/: unit tests (GoogleTest) and end-to-end tests that drive the real `hca` binary
 # from Python scripts (Debian's /usr/bin/python3 with h5py; exit 77 = skipped).
-add_executable(sweep_tests test_expand.cpp test_run_id.cpp test_store.cpp test_fits.cpp)
+add_executable(sweep_tests test_expand.cpp test_run_id.cpp test_store.cpp test_fits.cpp test_query.cpp)
 target_link_libraries(sweep_tests PRIVATE hca_sweep GTest::gtest_main)
 target_compile_definitions(sweep_tests PRIVATE HCA_SWEEP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(sweep_tests PROPERTIES LABELS unit)
