@@ -1,6 +1,7 @@
 // `hca report STUDY.toml`: the study's report from its results store alone (app/report.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +17,7 @@
 #include "fit/error.hpp"
 #include "fit/plot.hpp"
 #include "sweep/inspect.hpp"
-#include "sweep/store.hpp"
+#include "sweep/query.hpp"
 #include "sweep/study.hpp"
 
 namespace fs = std::filesystem;
@@ -79,62 +80,37 @@ std::string pct(double fraction, int digits) { return fmt::format("{:+.{}f} %", 
 namespace {
 
 // Text columns of the results view (e.g. solid.post_failure): point -> value, runs with status ok.
-std::map<std::string, std::map<long long, std::string>> text_columns(const std::string& db) {
+std::map<std::string, std::map<long long, std::string>> text_columns(const sweep::Store& store) {
   std::map<std::string, std::map<long long, std::string>> m;
-  sweep::Store store(db, sweep::Store::Mode::read);
-  sweep::Stmt s(store.db(), "SELECT * FROM results WHERE status = 'ok' ORDER BY point");
-  const int n = s.columns();
-  while (s.step())
-    for (int c = 1; c < n; ++c) {
-      const std::string name = s.name(c);
-      if (name == "run_id" || name == "status" || name == "message" || s.type(c) != SQLITE_TEXT) continue;
-      m[name][s.integer(0)] = s.text(c);
+  const sweep::ResultsView v = sweep::results_view(store, sweep::RunSelection::ok);
+  for (const auto& row : v.rows)
+    for (std::size_t c = 1; c < v.columns.size(); ++c) {
+      const std::string& name = v.columns[c];
+      if (name == "run_id" || name == "status" || name == "message" || !row[c].is_text()) continue;
+      m[name][row[0].integer()] = row[c].text();
     }
   return m;
 }
 
 // The header: what was run, by whom (code and model version), how long it took.
-void write_header(ReportContext& c) {
+void write_header(ReportContext& c, const sweep::Store& store) {
   std::string description;
   if (fs::path(c.study).extension() == ".toml") try {
       description = sweep::read_study(c.study).description;
     } catch (const std::exception&) {
       // the study file cannot be read now: the store alone is used
     }
-  sweep::Store store(c.db, sweep::Store::Mode::read);
-  std::map<std::string, long long> by_status;
-  {
-    sweep::Stmt s(store.db(), "SELECT status, COUNT(*) FROM results GROUP BY status");
-    while (s.step()) by_status[s.text(0)] = s.integer(1);
-  }
-  double cpu_s = 0, span_s = 0;
-  std::string model, code;
-  {
-    sweep::Stmt s(store.db(),
-                  "SELECT SUM(wall_s), (julianday(MAX(finished_at)) - julianday(MIN(started_at))) * 86400, "
-                  "MAX(model_version), MAX(code_version) FROM runs WHERE status = 'ok'");
-    if (s.step()) {
-      cpu_s = s.is_null(0) ? 0 : s.real(0);
-      span_s = s.is_null(1) ? 0 : s.real(1);
-      model = s.is_null(2) ? "?" : s.text(2);
-      code = s.is_null(3) ? "?" : s.text(3);
-    }
-  }
-  long long sessions = 0;
-  {
-    sweep::Stmt s(store.db(), "SELECT COUNT(*) FROM sessions");
-    if (s.step()) sessions = s.integer(0);
-  }
+  const std::map<std::string, std::int64_t> by_status = sweep::status_counts(store);
+  const sweep::RunTotals totals = sweep::ok_run_totals(store);
+  const double cpu_s = totals.wall_s_sum, span_s = totals.span_s;
+  const std::string model = totals.model_version.value_or("?"), code = totals.code_version.value_or("?");
+  const std::int64_t sessions = sweep::session_count(store);
   std::string statuses;
   for (const auto& [k, v] : by_status) statuses += fmt::format("{}{} {}", statuses.empty() ? "" : ", ", v, k);
   std::string why;  // the messages of the runs that did not end ok
-  {
-    sweep::Stmt s(store.db(), "SELECT status, message, COUNT(*), MIN(point), MAX(point) FROM results "
-                              "WHERE status NOT IN ('ok', 'pending', 'running') GROUP BY status, message");
-    while (s.step())
-      why += fmt::format("  - {} × {}: {} (points {}–{})\n", s.integer(2), s.text(0), s.is_null(1) ? "" : s.text(1),
-                         s.integer(3), s.integer(4));
-  }
+  for (const sweep::FailureGroup& g : sweep::failure_groups(store))
+    why += fmt::format("  - {} × {}: {} (points {}–{})\n", g.count, g.status, g.message, g.first_point,
+                       g.last_point);
   c.md << fmt::format("# Report: {}\n\n", c.name);
   if (!description.empty()) c.md << description << "\n\n";
   c.md << fmt::format(
@@ -150,6 +126,21 @@ void write_header(ReportContext& c) {
   c.summary["code_version"] = code;
 }
 
+// The table's rows whose run is of scene kind `kind` (the table's columns kept).
+fit::Table rows_of_kind(const fit::Table& table, const std::map<long long, std::string>& kind_at,
+                        const std::string& kind) {
+  fit::Table t;
+  t.columns = table.columns;
+  t.source = table.source;
+  const std::vector<double> point = table.column("point");
+  for (std::size_t i = 0; i < table.rows.size(); ++i)
+    if (const auto k = kind_at.find(static_cast<long long>(point[i])); k != kind_at.end() && k->second == kind) {
+      t.rows.push_back(table.rows[i]);
+      if (i < table.lines.size()) t.lines.push_back(table.lines[i]);
+    }
+  return t;
+}
+
 void write_report(const std::string& study) {
   ReportContext c;
   c.study = study;
@@ -157,14 +148,25 @@ void write_report(const std::string& study) {
   c.name = fs::path(study).extension() == ".toml" ? sweep::study_name_of(study)
                                                    : fs::path(c.db).parent_path().filename().string();
   c.out_dir = fs::path(c.db).parent_path().string();
-  c.table = load_study_table(study);
-  c.text = text_columns(c.db);
-  write_header(c);
+  const fit::Table all = load_study_table(study);
+  std::map<long long, std::string> kind_at;  // point -> scene kind of its run (status ok)
+  {
+    sweep::Store store(c.db, sweep::Store::Mode::read);
+    c.text = text_columns(store);
+    for (const sweep::StoredRun& r : sweep::study_runs(store, sweep::RunSelection::ok)) kind_at[r.point] = r.kind;
+    write_header(c, store);
+  }
   int written = 0;
+  std::map<std::string, fit::Table> by_kind;  // the runs offered to each protocol's sections
   for (const ReportSection& s : report_sections()) {
+    auto t = by_kind.find(s.protocol);
+    if (t == by_kind.end()) t = by_kind.emplace(s.protocol, rows_of_kind(all, kind_at, s.protocol)).first;
+    if (t->second.rows.empty()) continue;
+    c.protocol = s.protocol;
+    c.table = t->second;
     if (!s.applies(c)) continue;
     s.write(c);
-    c.summary["sections"].push_back(s.kind);
+    c.summary["sections"].push_back(s.name);
     ++written;
   }
   if (written == 0)

@@ -16,7 +16,7 @@
 #include "fit/error.hpp"
 #include "fit/plot.hpp"
 #include "fit/report.hpp"
-#include "sweep/store.hpp"
+#include "sweep/query.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,9 +43,8 @@ std::vector<Row> rows_of(const ReportContext& c) {
   std::map<long long, std::pair<std::string, nlohmann::json>> scene;  // point -> (run id, resolved scene)
   {
     sweep::Store store(c.db, sweep::Store::Mode::read);
-    sweep::Stmt s(store.db(), "SELECT r.point, r.run_id, runs.scene FROM results r JOIN runs ON runs.run_id = "
-                              "r.run_id WHERE r.status = 'ok'");
-    while (s.step()) scene[s.integer(0)] = {s.text(1), nlohmann::json::parse(s.text(2))};
+    for (sweep::StoredRun& r : sweep::study_runs(store, sweep::RunSelection::ok))
+      scene[r.point] = {r.run_id, std::move(r.scene)};
   }
   const auto point = c.table.column("point"), tau = c.table.column("strength_Pa"),
              first = c.table.column("first_failure_stress_Pa"), eps = c.table.column("strain_at_peak");
@@ -230,8 +229,6 @@ bool same_layer_settings(const std::vector<Row>& rows) {
   return true;
 }
 
-}  // namespace
-
 // ------------------------------------------------------------------------------------------------
 // Fig. 4: tau_c against sigma_N, k = 0
 // ------------------------------------------------------------------------------------------------
@@ -414,5 +411,9 @@ void fig4_write(ReportContext& c) {
   c.figure(c.name + "-fig4", spec,
            "Fig. 4: τc against σN with k = 0; the brittle branch (dotted), eq. 14 on the plastic branch in both readings");
 }
+
+}  // namespace
+
+std::vector<ReportSection> shear_fig4_report_sections() { return {{"shear", "fig4", fig4_applies, fig4_write}}; }
 
 }  // namespace hca::cli

@@ -70,12 +70,3 @@ nlohmann::json series(const std::vector<double>& x, const std::vector<double>& y
 extern const char* const kColors[10];
 
 }  // namespace hca::cli::shear
-
-namespace hca::cli {
-bool fig4_applies(const ReportContext& c);
-void fig4_write(ReportContext& c);
-bool fig5_applies(const ReportContext& c);
-void fig5_write(ReportContext& c);
-bool fig7_applies(const ReportContext& c);
-void fig7_write(ReportContext& c);
-}  // namespace hca::cli

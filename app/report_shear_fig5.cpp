@@ -11,7 +11,7 @@
 
 #include "app/report_shear.hpp"
 #include "fit/report.hpp"
-#include "sweep/store.hpp"
+#include "sweep/query.hpp"
 
 namespace hca::cli {
 
@@ -22,6 +22,8 @@ using shear::series;
 // ------------------------------------------------------------------------------------------------
 // Fig. 5a: tau_c against A'; Fig. 5b and Fig. 6: profiles across the layer
 // ------------------------------------------------------------------------------------------------
+
+namespace {
 
 bool fig5_applies(const ReportContext& c) {
   if (!shear::is_shear_study(c)) return false;
@@ -34,8 +36,6 @@ bool fig5_applies(const ReportContext& c) {
          std::all_of(rows.begin(), rows.end(), [&](const Row& r) { return r.boundary == rows.front().boundary; });
 }
 
-namespace {
-
 struct Profile {
   std::string label;
   double strain = 0;
@@ -43,21 +43,11 @@ struct Profile {
 };
 
 std::vector<Profile> profiles_of(const ReportContext& c, const std::string& run_id) {
-  std::map<std::string, Profile> m;
   sweep::Store store(c.db, sweep::Store::Mode::read);
-  sweep::Stmt s(store.db(), "SELECT label, strain, position, pore_pressure, sigma_mean FROM profiles WHERE run_id = ?1 "
-                            "ORDER BY label, idx");
-  s.bind(1, run_id);
-  while (s.step()) {
-    Profile& p = m[s.text(0)];
-    p.label = s.text(0);
-    p.strain = s.real(1);
-    p.y.push_back(s.real(2));
-    p.p.push_back(s.real(3));
-    p.mean.push_back(s.real(4));
-  }
   std::vector<Profile> v;
-  for (auto& [k, p] : m) v.push_back(std::move(p));
+  for (sweep::StoredProfile& p : sweep::run_profiles(store, run_id))
+    v.push_back({std::move(p.label), p.strain, std::move(p.position), std::move(p.pore_pressure),
+                 std::move(p.sigma_mean)});
   return v;
 }
 
@@ -74,8 +64,6 @@ double layer_mean(const Profile& p, const std::vector<double>& col, const Row& r
     }
   return k ? s / k : NAN;
 }
-
-}  // namespace
 
 void fig5_write(ReportContext& c) {
   const auto rows = shear::rows_of(c);
@@ -384,5 +372,9 @@ void fig5_write(ReportContext& c) {
                                        {"series", ss6}}}}};
   c.figure(c.name + "-fig6", spec6, "Fig. 6: mean stress against y at 0.96 ε_c^min for three A'");
 }
+
+}  // namespace
+
+std::vector<ReportSection> shear_fig5_report_sections() { return {{"shear", "fig5", fig5_applies, fig5_write}}; }
 
 }  // namespace hca::cli

@@ -20,6 +20,8 @@ namespace hca::cli {
 using shear::Curve;
 using shear::Row;
 
+namespace {
+
 bool fig7_applies(const ReportContext& c) {
   if (!shear::is_shear_study(c)) return false;
   const auto rows = shear::rows_of(c);
@@ -29,8 +31,6 @@ bool fig7_applies(const ReportContext& c) {
   return shear::levels(wet, &Row::a_prime_Pa).size() >= 2 &&
          (shear::levels(wet, &Row::sigma_n_Pa).size() >= 2 || shear::levels(wet, &Row::width_fraction).size() >= 2);
 }
-
-namespace {
 
 struct Norm {  // a curve normalised by its k = 0 run
   const Curve* curve = nullptr;
@@ -67,8 +67,6 @@ Power power_law(const std::vector<double>& s, const std::vector<double>& q, cons
   p.C = std::exp(c0);
   return p;
 }
-
-}  // namespace
 
 void fig7_write(ReportContext& c) {
   const auto rows = shear::rows_of(c);
@@ -378,5 +376,9 @@ void fig7_write(ReportContext& c) {
   }
   c.md << "\n";
 }
+
+}  // namespace
+
+std::vector<ReportSection> shear_fig7_report_sections() { return {{"shear", "fig7", fig7_applies, fig7_write}}; }
 
 }  // namespace hca::cli

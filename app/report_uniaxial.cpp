@@ -12,9 +12,8 @@
 #include <fmt/format.h>
 
 #include "app/report.hpp"
-#include "app/report_shear.hpp"
 #include "fit/c_solid_form.hpp"
-#include "sweep/store.hpp"
+#include "sweep/query.hpp"
 #include "fit/error.hpp"
 #include "fit/fit_law.hpp"
 #include "fit/plot.hpp"
@@ -114,16 +113,14 @@ double mean_at(const Curves& k, std::size_t ia, bool first) {
 }
 
 // The largest inertia rate (numerics.inertia_strain_rate, mass scaling) of the stored runs' resolved
-// scenes, and the slowest nominal rate: rows slower than the inertia rate are the inertia-rate run
-// in stretched time (docs/model.md "Mass scaling"), so their agreement across rates is by
-// construction.
+// scenes (status ok, of the section's protocol), and the slowest nominal rate: rows slower than the
+// inertia rate are the inertia-rate run in stretched time (docs/model.md "Mass scaling"), so their
+// agreement across rates is by construction.
 std::pair<double, double> inertia_and_slowest_rate(const ReportContext& c) {
   sweep::Store store(c.db, sweep::Store::Mode::read);
-  sweep::Stmt s(store.db(),
-                "SELECT MAX(COALESCE(json_extract(scene, '$.\"numerics.inertia_strain_rate\"'), 0)), "
-                "MIN(json_extract(scene, '$.\"loading.strain_rate\"')) FROM runs WHERE status = 'ok'");
-  if (!s.step()) return {0.0, 0.0};
-  return {s.real(0), s.real(1)};
+  const auto inertia = sweep::scene_key_extremes(store, "numerics.inertia_strain_rate", 0.0, c.protocol);
+  const auto rate = sweep::scene_key_extremes(store, "loading.strain_rate", std::nullopt, c.protocol);
+  return {inertia.max.value_or(0.0), rate.min.value_or(0.0)};
 }
 
 bool fig1_applies(const ReportContext& c) {
@@ -660,14 +657,11 @@ void collapse_write(ReportContext& c) {
 
 }  // namespace
 
-std::vector<ReportSection> report_sections() {
+std::vector<ReportSection> uniaxial_report_sections() {
   return {
-      {"fig1", fig1_applies, fig1_write},
-      {"post_failure", post_failure_applies, post_failure_write},
-      {"fig2", collapse_applies, collapse_write},
-      {"fig4", fig4_applies, fig4_write},  // the shear sections: app/report_shear.cpp
-      {"fig5", fig5_applies, fig5_write},
-      {"fig7", fig7_applies, fig7_write},
+      {"uniaxial", "fig1", fig1_applies, fig1_write},
+      {"uniaxial", "post_failure", post_failure_applies, post_failure_write},
+      {"uniaxial", "fig2", collapse_applies, collapse_write},
   };
 }
 

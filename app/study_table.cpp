@@ -17,6 +17,7 @@
 #include "sweep/design.hpp"
 #include "sweep/fits.hpp"
 #include "sweep/inspect.hpp"
+#include "sweep/query.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/store.hpp"
 #include "sweep/study.hpp"
@@ -28,14 +29,6 @@ namespace hca::cli {
 namespace {
 
 bool is_study_file(const std::string& s) { return fs::path(s).extension() == ".toml"; }
-
-// Runs by status in the results view (one row per distinct run).
-std::map<std::string, std::int64_t> status_counts(sweep::Store& store) {
-  std::map<std::string, std::int64_t> m;
-  sweep::Stmt s(store.db(), "SELECT status, COUNT(*) FROM results GROUP BY status");
-  while (s.step()) m[s.text(0)] = s.integer(1);
-  return m;
-}
 
 // The fit JSON's parameters/quality/columns; for a collapse those of the best candidate.
 const nlohmann::json& main_fit(const nlohmann::json& fit) {
@@ -76,51 +69,47 @@ fit::Table load_study_table(const std::string& study) {
   }
   fit::Table t;
   t.source = db + " (results view)";
-  sweep::Stmt s(store.db(), "SELECT * FROM results ORDER BY point");
-  const int n = s.columns();
+  const sweep::ResultsView v = sweep::results_view(store, sweep::RunSelection::all);
   int status_col = -1;
   int run_col = -1;
-  std::vector<int> keep;
-  for (int c = 0; c < n; ++c) {
-    const std::string name = s.name(c);
-    if (name == "status") status_col = c;
-    if (name == "run_id") run_col = c;
+  std::vector<std::size_t> keep;
+  for (std::size_t c = 0; c < v.columns.size(); ++c) {
+    const std::string& name = v.columns[c];
+    if (name == "status") status_col = static_cast<int>(c);
+    if (name == "run_id") run_col = static_cast<int>(c);
     if (name == "run_id" || name == "status" || name == "message") continue;
     keep.push_back(c);
     t.columns.push_back(name);
   }
   std::map<std::string, std::vector<std::int64_t>> left_out;  // status -> points
   std::vector<std::string> row_runs;                          // run id of each kept row
-  while (s.step()) {
-    const std::string status = status_col >= 0 ? s.text(status_col) : "ok";
+  for (const std::vector<sweep::Cell>& cells : v.rows) {
+    const std::string status = status_col >= 0 ? cells[status_col].text() : "ok";
     if (status != "ok") {
-      left_out[status].push_back(s.integer(0));
+      left_out[status].push_back(cells[0].integer());
       continue;
     }
     std::vector<double> row;
     row.reserve(keep.size());
-    for (int c : keep) {
-      const int ty = s.type(c);
-      row.push_back(ty == SQLITE_INTEGER || ty == SQLITE_FLOAT ? s.real(c) : std::numeric_limits<double>::quiet_NaN());
-    }
+    for (std::size_t c : keep) row.push_back(cells[c].number());
     t.rows.push_back(std::move(row));
-    row_runs.push_back(run_col >= 0 ? s.text(run_col) : std::string());
+    row_runs.push_back(run_col >= 0 ? cells[run_col].text() : std::string());
   }
   // Every numeric key of each run's stored resolved scene that is not swept becomes a column too
   // (e.g. the material constants that `fit --law collapse` needs): the store alone is enough.
   {
+    std::map<std::string, nlohmann::json> scene_of;  // run id -> resolved scene
+    for (sweep::StoredRun& r : sweep::study_runs(store, sweep::RunSelection::ok))
+      scene_of[r.run_id] = std::move(r.scene);
     std::map<std::string, std::map<std::size_t, double>> extra;  // key -> row -> value
-    sweep::Stmt q(store.db(), "SELECT scene FROM runs WHERE run_id = ?1");
     for (std::size_t i = 0; i < row_runs.size(); ++i) {
-      q.bind(1, row_runs[i]);
-      if (q.step()) {
-        const auto scene = nlohmann::json::parse(q.text(0), nullptr, false);
-        if (scene.is_object())
-          for (const auto& [k, v] : scene.items())
-            if (v.is_number() && std::find(t.columns.begin(), t.columns.end(), k) == t.columns.end())
-              extra[k][i] = v.get<double>();
-      }
-      q.reset();
+      const auto it = scene_of.find(row_runs[i]);
+      if (it == scene_of.end()) continue;
+      const nlohmann::json& scene = it->second;
+      if (scene.is_object())
+        for (const auto& [k, val] : scene.items())
+          if (val.is_number() && std::find(t.columns.begin(), t.columns.end(), k) == t.columns.end())
+            extra[k][i] = val.get<double>();
     }
     for (const auto& [k, vals] : extra) {
       t.columns.push_back(k);
@@ -183,7 +172,7 @@ void record_study_fit(const std::string& study, const nlohmann::json& fit, const
   if (sel.value("x", std::string()).empty()) sel["x"] = r.x_column;  // the columns the fit used
   if (sel.value("y", std::string()).empty()) sel["y"] = r.y_column;
   sel["statuses_used"] = {"ok"};
-  sel["runs_by_status"] = status_counts(store);
+  sel["runs_by_status"] = sweep::status_counts(store);
   r.selection = sel;
   r.parameters = f.value("parameters", nlohmann::json::object());
   r.quality = f.value("quality", nlohmann::json::object());
