@@ -3,6 +3,7 @@
 // branch, eq. 14 in both readings). Fig. 5a/5b/6 are in app/report_shear_fig5.cpp, Fig. 7 in
 // app/report_shear_fig7.cpp.
 #include "app/report_shear.hpp"
+#include "engine/protocol.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,13 +30,18 @@ bool is_shear_study(const ReportContext& c) {
 }
 
 namespace {
-double num(const nlohmann::json& s, const char* key, double fallback) {
+// A key of a stored run's resolved scene, which records every key the run read (engine/scene_reader.hpp):
+// its absence is a store this hca did not write, not a default to fill in.
+const nlohmann::json& key_of(const nlohmann::json& s, const char* key, const std::string& run_id) {
   const auto it = s.find(key);
-  return it == s.end() || !it->is_number() ? fallback : it->get<double>();
+  if (it == s.end()) throw std::runtime_error(fmt::format("report: run {}'s stored scene has no {}", run_id, key));
+  return *it;
 }
-std::string str(const nlohmann::json& s, const char* key, const char* fallback) {
-  const auto it = s.find(key);
-  return it == s.end() || !it->is_string() ? fallback : it->get<std::string>();
+double num(const nlohmann::json& s, const char* key, const std::string& run_id) {
+  return key_of(s, key, run_id).get<double>();
+}
+std::string str(const nlohmann::json& s, const char* key, const std::string& run_id) {
+  return key_of(s, key, run_id).get<std::string>();
 }
 }  // namespace
 
@@ -59,21 +65,21 @@ std::vector<Row> rows_of(const ReportContext& c) {
     r.table_row = i;
     r.point = it->first;
     r.run_id = it->second.first;
-    r.sigma_n_Pa = num(s, "loading.normal_stress", 41.7e6);
-    r.rate_1_s = num(s, "loading.strain_rate", NAN);
+    const std::string& id = r.run_id;
+    r.sigma_n_Pa = num(s, "loading.normal_stress", id);
+    r.rate_1_s = num(s, "loading.strain_rate", id);
     r.a_prime_Pa = a[i] > 0 && std::isfinite(a[i]) ? a[i] : NAN;
     r.undrained = !std::isfinite(r.a_prime_Pa);
-    // the layout of engine/protocols/shear.cpp: row spacing d sqrt(3)/2, round(L0 / spacing) rows
-    const double L = num(s, "sample.height", 0.01), d = num(s, "sample.element_size", L / (96 * std::sqrt(3.0) / 2));
-    const double spacing = d * std::sqrt(3.0) / 2, L0 = num(s, "sample.interface_width", 0.052 * L);
-    r.height_m = L;
-    r.spacings = static_cast<int>(std::lround(L / spacing));
-    r.layer_rows = std::max(1, static_cast<int>(std::lround(L0 / spacing)));
-    r.width_fraction = double(r.layer_rows) / double(r.spacings);
-    r.boundary = str(s, "fluid.boundary_top", "impermeable");
-    r.hardening_Pa = num(s, "interface.hardening_modulus", 2e9);
-    r.b = num(s, "interface.pore_pressure_factor", 1.0);
-    r.rule = str(s, "fluid.pore_volume_rule", "biot");
+    // the layer's layout as the engine lays it (hca::derived_values: the protocol's own function)
+    const nlohmann::json layout = derived_values(s);
+    r.height_m = num(s, "sample.height", id);
+    r.spacings = layout.at("rows").get<int>() - 1;
+    r.layer_rows = layout.at("interface_rows").get<int>();
+    r.width_fraction = layout.at("interface_width_fraction").get<double>();
+    r.boundary = s.contains("fluid.boundary_top") ? str(s, "fluid.boundary_top", id) : std::string("impermeable");
+    r.hardening_Pa = num(s, "interface.hardening_modulus", id);
+    r.b = num(s, "interface.pore_pressure_factor", id);
+    r.rule = s.contains("fluid.pore_volume_rule") ? str(s, "fluid.pore_volume_rule", id) : std::string("biot");
     r.tau_Pa = tau[i];
     r.first_Pa = first[i];
     r.strain_at_peak = eps[i];

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "app/report.hpp"
+#include "engine/protocol.hpp"
 #include "fit/c_solid_form.hpp"
 #include "sweep/query.hpp"
 #include "fit/error.hpp"
@@ -23,6 +24,14 @@ namespace fs = std::filesystem;
 
 namespace hca::cli {
 namespace {
+
+// Each ok run's derived values (hca::derived_values of its stored scene), by point.
+std::map<long long, nlohmann::json> derived_by_point(const ReportContext& c) {
+  sweep::Store store(c.db, sweep::Store::Mode::read);
+  std::map<long long, nlohmann::json> out;
+  for (const sweep::StoredRun& r : sweep::study_runs(store, sweep::RunSelection::ok)) out[r.point] = derived_values(r.scene);
+  return out;
+}
 
 // The paper (model.md sec. 8-9): eq. 13's exponent, and the transition "about one decade" wide.
 constexpr double kPaperP = 1.8;
@@ -635,7 +644,8 @@ void collapse_write(ReportContext& c) {
              Ks = c.table.column("solid.grain_bulk_modulus"), Kfl = c.table.column("fluid.bulk_modulus"),
              phi = c.table.column("solid.porosity"), sc = c.table.column("solid.compressive_strength"),
              bb = c.table.column("solid.pore_pressure_factor"), e11 = c.table.column("sigma_min_eq11_Pa"),
-             A = c.table.column("a_fluid_Pa"), S = c.table.column("strength_Pa");
+             A = c.table.column("a_fluid_Pa"), S = c.table.column("strength_Pa"), point = c.table.column("point");
+  const auto derived = derived_by_point(c);
   for (int m = 0; m < static_cast<int>(n_mat); ++m) {
     std::size_t lo = c.table.rows.size(), hi = lo;
     for (std::size_t i = 0; i < c.table.rows.size(); ++i) {
@@ -644,10 +654,10 @@ void collapse_write(ReportContext& c) {
       if (hi == c.table.rows.size() || A[i] > A[hi]) hi = i;
     }
     const std::size_t i = lo;
-    const double nu = (3 * K[i] - E[i]) / (6 * K[i]);
-    // the "stress" rule's plane-stress feedback gain g = K_fl a^2 beta/(phi0 K), beta = 1 - K/(lambda + 2G)
-    const double G = 3 * K[i] * E[i] / (9 * K[i] - E[i]), lam = K[i] - 2 * G / 3, a = 1 - K[i] / Ks[i];
-    const double gain = Kfl[i] * a * a * (1 - K[i] / (lam + 2 * G)) / (phi[i] * K[i]);
+    // nu, a and the "stress" rule's feedback gain g = K_fl a^2 beta/(phi0 K) as the engine derives them
+    const nlohmann::json& d = derived.at(static_cast<long long>(point[i]));
+    const double nu = d.at("solid_poisson_ratio").get<double>(), a = d.at("solid_biot_a").get<double>();
+    const double gain = d.at("fluid_feedback_gain").get<double>();
     c.md << fmt::format("| {} | {:.1f} | {:.3f} | {:.3f} | {:.2f} | {:.3f} | {:.1f} | {:.3f} | {:.2f} | {:.2f} / {:.2f} | {} |\n",
                         m, E[i] / 1e9, nu, a, Kfl[i] / 1e9, phi[i], sc[i] / 1e6, bb[i], e11[i] / 1e6,
                         S[lo] / 1e6, S[hi] / 1e6, fmt::format("{:.2f}", gain));

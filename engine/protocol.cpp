@@ -82,6 +82,8 @@ nlohmann::json derived_values(const nlohmann::json& r) {
     m.grain_bulk_modulus_Pa = r.at("solid.grain_bulk_modulus").get<double>();
     m.porosity = r.at("solid.porosity").get<double>();
     m.derive();
+    j["solid_poisson_ratio"] = m.poisson_ratio;
+    j["solid_biot_a"] = m.biot_a;
     const Plane plane = r.at("scene.plane").get<std::string>() == "stress" ? Plane::stress : Plane::strain;
     j["fluid_feedback_gain"] = stress_rule_feedback_gain(m, plane, r.at("fluid.bulk_modulus").get<double>());
   }

@@ -159,8 +159,9 @@ std::vector<std::string> statuses_of(StatusClass c);
 Lattice sample_lattice(const Scene& scene);
 
 // Derived values of a resolved scene record (a run's summary.json "scene", a stored run's scene):
-// the fluid's feedback gain when wet (fluid_feedback_gain, the "stress" pore-volume rule's
-// K_fl a^2 beta/(phi0 K) in the scene's plane) and the kind's layout (ProtocolSpec::derived_layout).
+// when wet, the solid's Poisson ratio and Biot coefficient (solid_poisson_ratio, solid_biot_a) and
+// the fluid's feedback gain (fluid_feedback_gain, the "stress" pore-volume rule's
+// K_fl a^2 beta/(phi0 K) in the scene's plane); and the kind's layout (ProtocolSpec::derived_layout).
 // The run computes the same values with the same functions; reports read them from here.
 nlohmann::json derived_values(const nlohmann::json& resolved);
 

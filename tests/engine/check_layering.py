@@ -14,6 +14,11 @@ ends with exit code 1, none with 0.
   app-sql    a file under app/ holds no raw SQL: no string literal with a SELECT, INSERT, UPDATE,
              DELETE, CREATE or ATTACH statement, no sweep::Stmt, no sqlite3 (the store's queries
              belong to sweep/)
+  kinds      a scene kind owns its vocabulary: no string literal in engine/, sweep/ or calib/,
+             outside engine/protocols/ and engine/protocol.cpp (the table), is a kind's name
+             ("shear", or 'shear' inside SQL) or names a kind's own status ("stage1_failure").
+             The kinds and their statuses are read from engine/protocols/*.cpp (its `kKind`, and
+             each `{NAME, StatusClass::...}` of its spec).
 
 An include counts by where it points: "fit/x.hpp" from the root, and "../fit/x.hpp" from the
 including file's folder. Comments do not count; for `Material`, `Stmt` and `sqlite3` string
@@ -23,9 +28,9 @@ import os
 import re
 import sys
 
-# The app-sql check is off: app/ still queries the store itself. Switched on when the report query
-# API lands (then set this to True; `--app-sql` turns it on for one run meanwhile).
-CHECK_APP_SQL = False
+# The app-sql check: on since the report query API (sweep/query.hpp) landed. `--app-sql` is kept
+# for the bites test's cases.
+CHECK_APP_SQL = True
 
 SOURCE_EXT = (".hpp", ".cpp", ".h", ".hh", ".cc", ".ipp", ".inl")
 ENGINE_MAY_NOT = ("sweep", "fit", "app", "calib")
@@ -156,12 +161,52 @@ def check_app_sql(root, findings):
                 findings.append(f"{rel}:{lineno}: app-sql: includes \"{inc}\"")
 
 
+KIND_DECL = re.compile(r'constexpr\s+const\s+char\s*\*\s*(k\w+)\s*=\s*"(\w+)"')
+STATUS_ENTRY = re.compile(r'\{\s*(k\w+|"\w+")\s*,\s*StatusClass::')
+KIND_FOLDERS = ("engine", "sweep", "calib")
+KIND_ALLOWED = ("engine/protocols/", "engine/protocol.cpp")
+
+
+def kind_vocabulary(root):
+    """(kinds, statuses): every protocol's kind name and its own statuses, from its sources."""
+    kinds, statuses = set(), set()
+    for rel in sources(root, "engine/protocols"):
+        text = open(os.path.join(root, rel), encoding="utf-8", errors="replace").read()
+        consts = dict(KIND_DECL.findall(text))
+        if "kKind" in consts:
+            kinds.add(consts["kKind"])
+        for name in STATUS_ENTRY.findall(text):
+            statuses.add(name.strip('"') if name.startswith('"') else consts.get(name, name))
+    return kinds, statuses
+
+
+def check_kinds(root, findings):
+    kinds, statuses = kind_vocabulary(root)
+    if not kinds:
+        findings.append("engine/protocols: kinds: no kKind found (the vocabulary cannot be checked)")
+        return kinds, statuses
+    status_word = re.compile(r"\b(" + "|".join(map(re.escape, sorted(statuses))) + r")\b") if statuses else None
+    for folder in KIND_FOLDERS:
+        for rel in sources(root, folder):
+            if rel.startswith(KIND_ALLOWED):
+                continue
+            text = open(os.path.join(root, rel), encoding="utf-8", errors="replace").read()
+            _, lits = lex(text)
+            for lineno, lit in lits:
+                named = [k for k in kinds if lit == k or f"'{k}'" in lit or f'\\"{k}\\"' in lit]
+                if named:
+                    findings.append(f"{rel}:{lineno}: kinds: a string literal names the scene kind \"{named[0]}\"")
+                if status_word and (m := status_word.search(lit)):
+                    findings.append(f"{rel}:{lineno}: kinds: a string literal names the kind status \"{m.group(1)}\"")
+    return kinds, statuses
+
+
 def main(argv):
     args = [a for a in argv if not a.startswith("--")]
     app_sql = CHECK_APP_SQL or "--app-sql" in argv
     root = os.path.abspath(args[0] if args else os.path.join(os.path.dirname(__file__), "..", ".."))
     # an honest run: every folder checked holds sources (a wrong root finds nothing and fails)
-    for folder in ("engine", "engine/laws", "fit", "app", "laws-common"):
+    for folder in ("engine", "engine/laws", "engine/protocols", "fit", "app", "laws-common"):
         if not any(True for _ in sources(root, folder)):
             print(f"check_layering: no sources under {root}/{folder}: wrong root?")
             return 2
@@ -169,6 +214,7 @@ def main(argv):
     check_includes(root, "engine", ENGINE_MAY_NOT, "engine", findings)
     check_includes(root, "fit", FIT_MAY_NOT, "fit", findings)
     check_laws(root, findings)
+    kinds, statuses = check_kinds(root, findings)
     sql = []
     check_app_sql(root, sql)
     if app_sql:
@@ -177,8 +223,9 @@ def main(argv):
         print(f"app-sql: off (switched on when the report query API lands); it would report {len(sql)} findings")
     for f in findings:
         print(f)
-    checked = "engine, fit, laws" + (", app-sql" if app_sql else "")
-    print(f"check_layering: {len(findings)} findings ({checked}; {len(law_headers(root))} law headers)")
+    checked = "engine, fit, laws" + (", app-sql" if app_sql else "") + ", kinds"
+    print(f"check_layering: {len(findings)} findings ({checked}; {len(law_headers(root))} law headers; "
+          f"kinds {sorted(kinds)}, their statuses {sorted(statuses)})")
     return 1 if findings else 0
 
 

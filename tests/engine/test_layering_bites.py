@@ -33,9 +33,17 @@ CASES = [
     ("app/hca.cpp", 'const char* q = R"(CREATE TABLE t (x))";', "--app-sql", "app-sql: SQL CREATE"),
     ("app/hca.cpp", "void g(sweep::Stmt& s);", "--app-sql", "app-sql: uses Stmt"),
     ("app/hca.cpp", "#include <sqlite3.h>", "--app-sql", 'app-sql: includes "sqlite3.h"'),
-    # without the flag: found only once CHECK_APP_SQL is switched on
+    # without the flag: found since CHECK_APP_SQL is switched on
     ("app/hca.cpp", 'const char* q = "SELECT run_id FROM runs";', None,
      "app-sql: SQL SELECT" if check_layering.CHECK_APP_SQL else None),
+    # a scene kind's vocabulary outside its protocol files
+    ("engine/scene.cpp", 'const bool s = kind == "shear";', None, 'kinds: a string literal names the scene kind "shear"'),
+    ("sweep/runner.cpp", 'const char* q = "WHERE kind = \'uniaxial\'";', None, "kinds: a string literal names the scene kind"),
+    ("calib/report.cpp", 'const char* s = "stage1_failure";', None, 'kinds: a string literal names the kind status "stage1_failure"'),
+    ("sweep/merge.cpp", 'const char* q = "WHEN \'stage1_failure\' THEN 2";', None, "kinds: a string literal names the kind status"),
+    ("sweep/task.hpp", '// a "shear" run, or stage1_failure', None, None),
+    ("engine/protocols/shear.cpp", 'const char* k = "shear";', None, None),
+    ("engine/scene.cpp", 'const char* doc = "the shear scene";', None, None),
 ]
 
 
@@ -51,7 +59,7 @@ def main(argv):
     tmp = tempfile.mkdtemp(prefix="layering-")
     fail = 0
     try:
-        for folder in ("engine", "fit", "app", "laws-common"):
+        for folder in ("engine", "fit", "app", "laws-common", "sweep", "calib"):
             shutil.copytree(os.path.join(root, folder), os.path.join(tmp, folder))
         rc, out = run(tmp, None)
         if rc != 0:
