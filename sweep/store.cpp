@@ -6,6 +6,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -307,6 +308,8 @@ void Store::exec(const std::string& sql) {
 }
 
 void Store::migrate() {
+  static_assert(kStatusClassVersion <= std::size_t(kSchemaVersion));
+  assert(kMigrations.size() == std::size_t(kSchemaVersion));
   Stmt v(db_, "PRAGMA user_version");
   v.step();
   const auto have = v.integer(0);

@@ -15,7 +15,7 @@
 
 namespace hca::sweep {
 
-inline constexpr int kSchemaVersion = 3;  // 1: study, points, runs, outcomes, series, sessions; 2: + fits; 3: + profiles
+inline constexpr int kSchemaVersion = 4;  // 1: study, points, runs, outcomes, series, sessions; 2: + fits; 3: + profiles; 4: + runs.status_class, runs.derived
 
 // A prepared statement (RAII). Bind by 1-based index; step() returns true while rows come.
 class Stmt {
