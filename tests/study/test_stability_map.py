@@ -48,7 +48,7 @@ def classifier():
 
 
 def synthetic_rows(m):
-    good = {"status": "ok", "strength_Pa": "6.5e7", "strain_at_peak": "0.0046",
+    good = {"status": "ok", "status_class": "finished", "strength_Pa": "6.5e7", "strain_at_peak": "0.0046",
             "energy_balance_error": "1e-4",
             "fluid_mass_change_kg": "-1e-9", "fluid_mass_balance_error": "1e-14",
             "filtration_unconverged_steps": "0", "pressure_no_root_element_steps": "0"}
@@ -69,9 +69,14 @@ def synthetic_rows(m):
         row = dict(good, **change)
         c = m.classify(row)[0]
         check(c != "ok", f"{what}: classified {c}, not ok")
-    check(m.classify(dict(good, status="max_steps"))[0] == "stop:max_steps", "max_steps is a stop")
-    check(m.classify(dict(good, status="unstable"))[0] == "fail:unstable", "unstable is a failure")
-    check(m.classify(dict(good, status="running"))[0] == "UNFINISHED", "running is unfinished")
+    # a status is read by its class (the store's status_class column), whatever its name
+    check(m.classify(dict(good, status="max_steps", status_class="not_fitted"))[0] == "stop:max_steps",
+          "max_steps (class not_fitted) is a stop")
+    check(m.classify(dict(good, status="unstable", status_class="failed"))[0] == "fail:unstable",
+          "unstable (class failed) is a failure")
+    check(m.classify(dict(good, status="stage1_failure", status_class="failed"))[0] == "fail:stage1_failure",
+          "a kind's own status of class failed is a failure")
+    check(m.classify(dict(good, status="running", status_class=""))[0] == "UNFINISHED", "running is unfinished")
 
 
 def main():

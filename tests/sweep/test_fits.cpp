@@ -56,8 +56,12 @@ TEST(StoreFits, VersionOneStoreIsReadAndMigrated) {
   const std::string db = (temp_dir("fits-v1") / "s.sqlite").string();
   {
     Store s(db, Store::Mode::write);
+    // as written by an hca before the fits table: without what versions 2, 3 and 4 added
     s.exec("DROP TABLE fits");
-    s.exec("PRAGMA user_version = 1");  // as written by an hca before the fits table
+    s.exec("DROP TABLE profiles");
+    s.exec("ALTER TABLE runs DROP COLUMN status_class");
+    s.exec("ALTER TABLE runs DROP COLUMN derived");
+    s.exec("PRAGMA user_version = 1");
   }
   {
     Store r(db, Store::Mode::read);  // readers accept version 1

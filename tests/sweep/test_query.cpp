@@ -70,14 +70,18 @@ TEST(Query, ResultsViewAndRuns) {
   EXPECT_EQ(all.columns[1], "run_id");
   EXPECT_EQ(all.columns[2], "status");
   EXPECT_EQ(all.columns[3], "loading.strain_rate");
-  EXPECT_EQ(all.columns.back(), "message");
+  ASSERT_GE(all.columns.size(), 2u);
+  EXPECT_EQ(all.columns[all.columns.size() - 2], "message");
+  EXPECT_EQ(all.columns.back(), "status_class");
   ASSERT_EQ(all.rows.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(all.rows[i][0].integer(), std::int64_t(i));
   EXPECT_EQ(all.rows[0][2].text(), "ok");
   EXPECT_EQ(all.rows[1][2].text(), "unstable");
   EXPECT_EQ(all.rows[2][2].text(), "pending");
-  EXPECT_EQ(all.rows[1].back().text(), "non-finite");
-  EXPECT_TRUE(all.rows[2].back().is_null());  // a pending run has no message
+  const std::size_t message = all.columns.size() - 2;
+  EXPECT_EQ(all.rows[1][message].text(), "non-finite");
+  EXPECT_TRUE(all.rows[2][message].is_null());  // a pending run has no message
+  EXPECT_TRUE(all.rows[2].back().is_null());    // nor a status class
   EXPECT_EQ(all.rows[2][3].number(), 120);
   const auto strength = std::find(all.columns.begin(), all.columns.end(), "strength_Pa") - all.columns.begin();
   ASSERT_LT(std::size_t(strength), all.columns.size());
