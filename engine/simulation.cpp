@@ -50,8 +50,7 @@ Simulation::Simulation(const Scene& scene, Lattice lattice, SimOptions options)
 
 Simulation::Simulation(const Scene& scene, std::unique_ptr<Protocol> protocol, SimOptions options)
     : scene_(scene), options_(options) {
-  setup(sample_lattice(scene),
-        std::move(protocol));
+  setup(sample_lattice(scene), std::move(protocol));
 }
 
 std::size_t Simulation::add_group(BoundaryGroup group) {

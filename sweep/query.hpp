@@ -40,7 +40,8 @@ struct Cell {
 };
 
 // The `results` view: its columns in order (point, run_id, status, the swept columns named as the
-// keys, the outcome names sorted, message) and its rows, ordered by point.
+// keys, the outcome names sorted, message, and from schema 4 status_class) and its rows, ordered by
+// point.
 struct ResultsView {
   std::vector<std::string> columns;
   std::vector<std::vector<Cell>> rows;  // rows[i][c]: the value of columns[c]
