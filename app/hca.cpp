@@ -1,6 +1,7 @@
 // hca: the toolkit's one executable. Subcommands: run (one scene), params; more are added by
-// sweep/ and fit/. Exit codes (README "Exit codes"): 0 done, 1 a run or sweep failed or I/O
-// failed, 2 bad input or a usage error (the subcommand's usage follows the message).
+// sweep/ and fit/. Exit codes (README "Exit codes"): 0 done, 1 a run failed (`hca run`), a sweep
+// aborted, a merge of different studies or I/O failed, 2 bad input, a missing store or a usage
+// error (the subcommand's usage follows the message).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -45,7 +46,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", fmt::format("hca {} (model {})", prov.value("code_version", std::string("unknown")),
                                                 hca::kModelVersion));
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 done, 1 a run or sweep failed (or I/O), 2 bad input or usage.\n"
+  app.footer("Exit codes (README \"Exit codes\"): 0 done (a sweep whose runs failed included; `hca run` of a run\n"
+             "that ended ok or at a limit), 1 `hca run` of a failed run, policy abort, a merge of different\n"
+             "studies (or I/O), 2 bad input, a missing store, an output path that cannot be written, or usage.\n"
              "`hca COMMAND --help` shows a command's options.");
   hca::cli::add_run_command(app);
   hca::cli::add_params_command(app);

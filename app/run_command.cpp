@@ -4,10 +4,13 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <optional>
 #include <iostream>
 
 #include "app/commands.hpp"
 #include "engine/params.hpp"
+#include "engine/protocol.hpp"
 #include "engine/run.hpp"
 #include "engine/scene.hpp"
 #ifdef HCA_HAVE_SWEEP
@@ -61,6 +64,18 @@ void add_run_command(CLI::App& app) {
                        "at least one key, e.g. [scene] kind = \"uniaxial\" for the default scene");
     refuse_fluid_keys_on_dry_scene(params);
     const Scene scene = resolve_scene(params);
+    {  // the output folder, checked before the run (not after it, with a raw filesystem error)
+      std::error_code ec;
+      const std::filesystem::path out(args->out);
+      if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+        throw InputError(SourceLoc{"--out", 0, 0}, "--out", args->out, "this is a file, not a folder",
+                         "a folder to write summary.json and series.csv into (created if missing)");
+      std::filesystem::create_directories(out, ec);
+      if (ec || !std::filesystem::is_directory(out))
+        throw InputError(SourceLoc{"--out", 0, 0}, "--out", args->out,
+                         "the folder cannot be created (" + (ec ? ec.message() : std::string("?")) + ")",
+                         "a folder to write summary.json and series.csv into (created if missing)");
+    }
     RunOptions opt;
     opt.out_dir = args->out;
     opt.print_stages = !args->quiet;
@@ -106,13 +121,26 @@ void add_run_command(CLI::App& app) {
     auto show = [](const nlohmann::json& v, double scale) {
       return v.is_number() ? fmt::format("{:.4f}", v.get<double>() * scale) : std::string("n/a");
     };
+    // A strength is the peak of a run that ended ok; any other run gives only the largest stress
+    // it reached. No first failure: no pair broke.
+    const std::optional<StatusClass> cls = status_class(r.status);
+    const bool ok = cls == StatusClass::finished;
+    const std::string first = o["first_failure_stress_Pa"].is_number()
+                                  ? "first failure " + show(o["first_failure_stress_Pa"], 1e-6) + " MPa"
+                                  : std::string("no pair broke");
     std::cout << fmt::format(
-        "status {} ({}); strength {} MPa at strain {} %; first failure {} MPa; {} steps, {:.2f} s, "
-        "{:.3g} element-steps/s\nwrote {}\n",
-        r.status, r.message, show(o["strength_Pa"], 1e-6), show(o["strain_at_peak"], 100),
-        show(o["first_failure_stress_Pa"], 1e-6), o["steps"].get<std::int64_t>(),
-        o["wall_s"].get<double>(), o["element_steps_per_s"].get<double>(), wrote);
-    if (r.status == "unstable") throw std::runtime_error("run unstable: " + r.message);
+        "status {} ({}); {} {} MPa at strain {} %; {}; {} steps, {:.2f} s, {:.3g} element-steps/s\nwrote {}\n",
+        r.status, r.message, ok ? "strength" : "largest stress (not a strength)", show(o["strength_Pa"], 1e-6),
+        show(o["strain_at_peak"], 100), first, o["steps"].get<std::int64_t>(), o["wall_s"].get<double>(),
+        o["element_steps_per_s"].get<double>(), wrote);
+    // Exit codes (README "Exit codes"): finished 0; not_fitted (the run ended at a limit) 0 with a
+    // note; failed (or a status without a class) 1.
+    if (cls == StatusClass::not_fitted)
+      std::cerr << fmt::format("hca run: note: status {} ended the run at a limit: its largest stress is not a "
+                               "strength (fits leave it out)\n",
+                               r.status);
+    else if (!ok)
+      throw std::runtime_error(fmt::format("the run failed: status {} ({})", r.status, r.message));
   });
 }
 

@@ -50,7 +50,10 @@ std::string study_db(const std::string& study) {
 fit::Table load_study_table(const std::string& study) {
   const std::string db = study_db(study);
   if (!fs::exists(db))
-    throw std::runtime_error(fmt::format("{}: no results store {} (run `hca sweep {}` first)", study, db, study));
+    throw InputError(SourceLoc{db, 0, 0}, "", "", fmt::format("no such results store (the store of {})", study),
+                     fmt::format("the store of a study that has been swept (run `hca sweep {}` first), or the "
+                                 "right store with --db PATH",
+                                 study));
   sweep::Store store(db, sweep::Store::Mode::read);
   if (is_study_file(study)) {
     // The store may hold an older design of the study: say so (the fit then uses what is stored).

@@ -1,11 +1,13 @@
 #include "fit/fit_cli.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "fit/c_solid_form.hpp"
 #include "fit/collapse.hpp"
@@ -26,7 +28,7 @@ double parse_double(const std::string& s, const std::string& what) {
 }
 
 struct Args {
-    std::string data, study, law, x, y, sigma, json_out, residuals_out, normalize = "auto";
+    std::string data, study, db, law, x, y, sigma, json_out, residuals_out, normalize = "auto";
     std::vector<std::string> fix, bound;
     int bootstrap = 0, starts = 6, folds = 5;
     std::uint64_t seed = 1;
@@ -76,11 +78,32 @@ nlohmann::json selection_of(const Args& a, const Table& t) {
     return j;
 }
 
+// The laws a command accepts: every row of the law table (laws()), then the fitters of their own
+// (collapse: `fit` and `plot`; c_solid: `fit` only).
+std::vector<std::string> accepted_laws(bool plot) {
+    std::vector<std::string> n;
+    for (const auto& l : laws()) n.push_back(l.name);
+    n.emplace_back("collapse");
+    if (!plot) n.emplace_back("c_solid");
+    return n;
+}
+
+void check_law(const Args& a, bool plot) {
+    const auto n = accepted_laws(plot);
+    if (std::find(n.begin(), n.end(), a.law) == n.end())
+        throw FitError(fmt::format("--law '{}' is not a law `hca {}` knows (allowed: {})", a.law, plot ? "plot" : "fit",
+                                   fmt::join(n, ", ")));
+}
+
+// What STUDY stands for in the hooks: --db when given (that store), else the study file.
+const std::string& source_of(const Args& a) { return a.db.empty() ? a.study : a.db; }
+
 Table load(const Args& a, const CliHooks& h) {
-    if (!a.data.empty() && !a.study.empty()) throw FitError("give either --data or STUDY, not both");
+    if (!a.data.empty() && !source_of(a).empty()) throw FitError("give either --data or STUDY (or --db), not both");
     if (!a.data.empty()) return read_csv(a.data);
-    if (!a.study.empty() && h.load_study) return h.load_study(a.study);
-    throw FitError("no input: give --data FILE.csv");
+    if (!source_of(a).empty() && h.load_study) return h.load_study(source_of(a));
+    throw FitError(h.load_study ? "no input: give STUDY.toml, --db STORE or --data FILE.csv"
+                                : "no input: give --data FILE.csv");
 }
 
 FitOptions fit_options(const Args& a) {
@@ -143,12 +166,13 @@ void write_residuals(const std::string& path, const FitResult& r) {
     write_csv(path, {"row", "x", "y", "y_fit", "residual"}, {row, r.x, r.y, r.yfit, r.residuals});
 }
 
-void add_common(CLI::App* s, Args& a, const CliHooks& h) {
+void add_common(CLI::App* s, Args& a, const CliHooks& h, bool plot) {
     s->add_option("--data", a.data, "CSV table of runs (header line with column names)");
-    if (h.load_study) s->add_option("study", a.study, "study file whose runs are read from the store");
-    s->add_option("--law", a.law,
-                  "law: logistic, dilatancy, dilatancy_sum, shear, collapse or c_solid (rank forms of C_solid)")
-        ->required();
+    if (h.load_study) {
+        s->add_option("study", a.study, "study file whose runs are read from the store");
+        s->add_option("--db", a.db, "results store to read (default: the study's results/<name>/study.sqlite)");
+    }
+    s->add_option("--law", a.law, fmt::format("law: {}", fmt::join(accepted_laws(plot), ", ")))->required();
     s->add_option("--x", a.x, "x column (default: logistic a_fluid_Pa, dilatancy loading.normal_stress, shear "
                               "a_fluid_shear_Pa)");
     s->add_option("--y", a.y, "y column (default strength_Pa)");
@@ -195,19 +219,20 @@ std::pair<std::string, std::pair<double, double>> parse_bound(const std::string&
 void add_cli(CLI::App& app, const CliHooks& hooks) {
     auto fa = std::make_shared<Args>();
     CLI::App* fit = app.add_subcommand("fit", "fit a strength law (eqs. 13-15) or the collapse of eq. 12 to a table");
-    add_common(fit, *fa, hooks);
+    add_common(fit, *fa, hooks, false);
     fit->add_option("--sigma", fa->sigma, "column of per-point standard deviations (default: unweighted)");
     fit->add_option("--bootstrap", fa->bootstrap, "number of case-resampling bootstrap refits (default 0)");
     fit->add_option("--json", fa->json_out, "write the result as JSON ('-' = stdout)");
     fit->add_option("--residuals", fa->residuals_out, "write row, x, y, y_fit, residual as CSV");
     fit->callback([fa, hooks] {
         guarded("fit", [&] {
+            check_law(*fa, false);
             const Table t = load(*fa, hooks);
             if (fa->law == "c_solid") {
                 const CSolidFormResult r = rank_c_solid_forms(t, c_solid_options(*fa));
                 table_stream(*fa) << format_table(r);
                 if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
-                if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
+                if (!source_of(*fa).empty() && hooks.record_fit) hooks.record_fit(source_of(*fa), to_json(r), selection_of(*fa, t));
                 return;
             }
             if (fa->law == "collapse") {
@@ -215,20 +240,20 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
                 table_stream(*fa) << format_table(r);
                 if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
                 if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r.candidates.front().fit);
-                if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
+                if (!source_of(*fa).empty() && hooks.record_fit) hooks.record_fit(source_of(*fa), to_json(r), selection_of(*fa, t));
                 return;
             }
             const FitResult r = fit_law(fa->law, t, fit_options(*fa));
             table_stream(*fa) << format_table(r);
             if (!fa->json_out.empty()) write_json(fa->json_out, to_json(r));
             if (!fa->residuals_out.empty()) write_residuals(fa->residuals_out, r);
-            if (!fa->study.empty() && hooks.record_fit) hooks.record_fit(fa->study, to_json(r), selection_of(*fa, t));
+            if (!source_of(*fa).empty() && hooks.record_fit) hooks.record_fit(source_of(*fa), to_json(r), selection_of(*fa, t));
         });
     });
 
     auto pa = std::make_shared<Args>();
     CLI::App* plot = app.add_subcommand("plot", "plot data and a fitted law to PREFIX.png and PREFIX.svg");
-    add_common(plot, *pa, hooks);
+    add_common(plot, *pa, hooks, true);
     plot->add_option("--fit", pa->fit_json, "use the parameters of this fit JSON instead of fitting");
     plot->add_option("--series", pa->series, "one colour per distinct value of this column (e.g. loading.strain_rate)");
     plot->add_option("--out", pa->out, "output prefix (default fit_<law>; for a STUDY: results/<study>/fit-<law>[-<y>])");
@@ -239,13 +264,14 @@ void add_cli(CLI::App& app, const CliHooks& hooks) {
     plot->add_option("--hline", pa->hlines, "reference level VALUE=LABEL in y units, drawn dashed (repeatable)");
     plot->callback([pa, hooks] {
         guarded("plot", [&] {
+            check_law(*pa, true);
             const Table t = load(*pa, hooks);
             PlotOptions po;
             po.series_column = pa->series;
             po.title = pa->title;
             const std::string name = fit_name(*pa);
             po.out_prefix = !pa->out.empty()                              ? pa->out
-                            : !pa->study.empty() && hooks.output_prefix ? hooks.output_prefix(pa->study, name)
+                            : !source_of(*pa).empty() && hooks.output_prefix ? hooks.output_prefix(source_of(*pa), name)
                                                                           : "fit_" + pa->law;
             // labels given on the command line replace the law's; the series gets its legend name
             auto relabel = [&](FitResult& fr) {

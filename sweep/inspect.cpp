@@ -5,6 +5,8 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -45,6 +47,25 @@ std::string store_of(const std::string& source, const std::string& db) {
     throw InputError(SourceLoc{}, "", "", "no study or store given", "a STUDY.toml, a store (.sqlite) or --db PATH");
   if (fs::path(source).extension() == ".toml") return default_db(study_name_of(source), std::nullopt);
   return source;
+}
+
+void open_output_file(std::ofstream& file, const std::string& out, const std::string& option) {
+  const fs::path p(out);
+  auto refuse = [&](const std::string& problem) {
+    throw InputError(SourceLoc{option, 0, 0}, option, out, problem,
+                     "a file path whose folder exists or can be created (or leave " + option +
+                         " out for standard output)");
+  };
+  std::error_code ec;
+  if (fs::is_directory(p, ec)) refuse("this is a folder, not a file");
+  if (!p.parent_path().empty()) {
+    fs::create_directories(p.parent_path(), ec);
+    if (ec || !fs::is_directory(p.parent_path()))
+      refuse(fmt::format("its folder {} cannot be created ({})", p.parent_path().string(),
+                         ec ? ec.message() : "a file of that name is in the way"));
+  }
+  file.open(out);
+  if (!file) refuse(fmt::format("cannot be written ({})", std::strerror(errno)));
 }
 
 namespace {
@@ -100,6 +121,10 @@ Found find_run(const std::string& id, const std::string& source, const std::stri
                      "16 hex digits as `hca runs STUDY` lists them (or a unique prefix of 4 or more), or a "
                      "folder written by `hca run`");
   const auto stores = candidate_stores(source, db);
+  if ((!db.empty() || !source.empty()) && !fs::exists(stores.front()))  // the store named: it must exist
+    throw InputError(SourceLoc{stores.front(), 0, 0}, "", "", "no such results store: the file does not exist",
+                     "the store of a study that has been swept (run `hca sweep STUDY.toml` first), or the right "
+                     "store with --db PATH");
   std::string searched;
   for (const auto& path : stores) {
     searched += (searched.empty() ? "" : ", ") + path;
@@ -222,7 +247,7 @@ int list_runs(const std::string& source, const std::string& db_opt) {
   }
   std::string counts;
   for (const auto& [k, n] : by_status) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, k);
-  std::cout << fmt::format("# study {}: store {}; {} runs{}{}\n", st ? st->name : "?", db, rows.size(),
+  std::cout << fmt::format("# study {}: store {}; {}{}{}\n", st ? st->name : "?", db, count_of(rows.size(), "run"),
                            counts.empty() ? "" : ": ", counts);
   std::vector<std::size_t> width(head.size());
   for (std::size_t k = 0; k < head.size(); ++k) {
@@ -379,10 +404,7 @@ int export_series(const std::string& run, const std::string& source, const std::
   std::ofstream file;
   std::ostream* os = &std::cout;
   if (!out.empty() && out != "-") {
-    const fs::path p(out);
-    if (!p.parent_path().empty()) fs::create_directories(p.parent_path());
-    file.open(out);
-    if (!file) throw std::runtime_error("cannot write " + out);
+    open_output_file(file, out, "--out");
     os = &file;
   }
   for (std::size_t k = 0; k < names.size(); ++k) *os << (k ? "," : "") << names[k];

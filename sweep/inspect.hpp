@@ -1,6 +1,7 @@
 #pragma once
 // Looking at a study's store without SQL: `hca runs`, `hca show`, `hca export --series`, and the
 // lookup of a study's store that works from the study file alone (its base scene need not exist).
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,10 @@ std::string study_name_of(const std::string& study_file);
 // The store named by `source` (a STUDY.toml: results/<name>/study.sqlite; else the database
 // itself), or `db` when given. Throws InputError when neither is given.
 std::string store_of(const std::string& source, const std::string& db);
+
+// Opens `out` for writing, creating its folder; a folder given as the file, a folder that cannot
+// be created or a file that cannot be written is bad input (InputError naming `option` and the path).
+void open_output_file(std::ofstream& file, const std::string& out, const std::string& option);
 
 // `hca runs`: one line per run (point, run id, status, swept columns, strength).
 int list_runs(const std::string& source, const std::string& db);

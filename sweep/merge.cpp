@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <set>
 #include <stdexcept>
 
+#include "engine/params.hpp"
 #include "sweep/store.hpp"
 
 namespace hca::sweep {
@@ -57,15 +59,17 @@ void copy_store(const std::string& from, const std::string& to) {
   sqlite3_close(dst);
 }
 
-void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs);
+void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs, bool force);
 
 }  // namespace
 
 // A merge writes a copy of OUT (OUT.merging, next to it) and renames it over OUT only when every
 // input merged: a merge that fails, or is killed, leaves OUT as it was.
-void merge_stores(const std::string& out, const std::vector<std::string>& inputs) {
+void merge_stores(const std::string& out, const std::vector<std::string>& inputs, bool force) {
   for (const auto& in : inputs) {
-    if (!std::filesystem::exists(in)) throw std::runtime_error("merge: " + in + " does not exist");
+    if (!std::filesystem::exists(in))  // a missing store is bad input (exit 2)
+      throw InputError(SourceLoc{in, 0, 0}, "", "", "no such results store: the merge input does not exist",
+                       "the shard stores to merge, e.g. results/<study>/shard-*-of-<n>.sqlite");
     if (std::filesystem::exists(out) && std::filesystem::equivalent(in, out))
       throw std::runtime_error("merge: input " + in + " is the output");
   }
@@ -75,12 +79,20 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
   if (!dir.empty()) std::filesystem::create_directories(dir);
   // OUT's writer lock, held to the rename: no sweep or merge writes OUT meanwhile.
   const std::string lock = out + ".lock";
+  const bool lock_existed = std::filesystem::exists(lock);
   const int lock_fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd < 0) throw std::runtime_error("merge: cannot create " + lock);
+  // A failed merge removes the lock file it created (while still holding it); one that was there
+  // before (a sweep's, another merge's) stays.
   struct Unlock {
     int fd;
-    ~Unlock() { ::close(fd); }
-  } unlock{lock_fd};
+    std::string path;
+    bool remove = false;
+    ~Unlock() {
+      if (remove) ::unlink(path.c_str());
+      ::close(fd);
+    }
+  } unlock{lock_fd, lock};
   if (flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
     throw std::runtime_error("merge: " + out + ": another hca process is writing it (lock " + lock + " is held)");
   const std::string tmp = out + ".merging";
@@ -93,11 +105,12 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
     }
     {
       Store dst(tmp, Store::Mode::write);
-      merge_into(dst, out, inputs);
+      merge_into(dst, out, inputs, force);
     }  // closed: its log is folded in and removed
     std::filesystem::rename(tmp, out);
   } catch (...) {
     remove_store_files(tmp);
+    unlock.remove = !lock_existed;
     throw;
   }
   remove_store_files(tmp);  // OUT.merging.lock
@@ -105,7 +118,7 @@ void merge_stores(const std::string& out, const std::vector<std::string>& inputs
 
 namespace {
 
-void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs) {
+void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs, bool force) {
   auto rank = [](const char* schema) { return status_rank_sql(std::string(schema) + ".status"); };
   for (const auto& in : inputs) {
     Stmt att(dst.db(), "ATTACH DATABASE ?1 AS src");
@@ -139,6 +152,16 @@ void merge_into(Store& dst, const std::string& out, const std::vector<std::strin
               "holds all runs of the other; merge only shards of one study file (a study that grew is fine)",
               in, src_name, src_hash.substr(0, 12), mine->design_hash.substr(0, 12), out));
         adopt_src = src_grew;
+      }
+      // Stores of studies of different names are not merged by accident.
+      if (mine && mine->name != src_name) {
+        if (!force)
+          throw std::runtime_error(fmt::format(
+              "merge: {} holds study '{}' but {} holds study '{}': stores of different studies are not merged "
+              "(give --force to merge them anyway; the merged store keeps the name of the design it keeps)",
+              in, src_name, std::filesystem::exists(out) ? out : inputs.front(), mine->name));
+        std::cerr << fmt::format("hca merge: note: --force: merging study '{}' ({}) into study '{}'\n", src_name,
+                                 in, mine->name);
       }
       dst.transaction([&] {
         if (adopt_src) {

@@ -64,6 +64,10 @@ int shard_of(const std::string& run_id, const Shard& shard) {
   return int(h % std::uint64_t(shard.count));
 }
 
+std::string count_of(std::size_t n, const std::string& one, const std::string& many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many.empty() ? one + "s" : many);
+}
+
 std::string default_db(const std::string& name, const std::optional<Shard>& shard) {
   if (shard && shard->count > 1)
     return fmt::format("results/{}/shard-{}-of-{}.sqlite", name, shard->index, shard->count);
@@ -117,8 +121,8 @@ void check_design(const std::string& db, const Study& st, const Design& d, bool 
   if (old->design_hash != d.hash) {
     const DesignChange c = compare_designs(r, d);
     if (c.dropped == 0) {
-      if (log) log->note(fmt::format("hca sweep: the study grew since {} was started: {} new runs; the {} stored "
-                                     "runs are kept", db, c.added, c.kept));
+      if (log) log->note(fmt::format("hca sweep: the study grew since {} was started: {}; {} kept", db,
+                                     count_of(c.added, "new run"), count_of(c.kept, "stored run")));
       return;
     }
     if (force) {
@@ -128,10 +132,12 @@ void check_design(const std::string& db, const Study& st, const Design& d, bool 
     }
     throw InputError(SourceLoc{st.file, 0, 0}, "", "",
                      fmt::format("the study changed since its sweep started: {} now expands to {} points "
-                                 "(design {}), {} holds {} points (design {}); {} stored runs are not in the "
+                                 "(design {}), {} holds {} points (design {}); {} not in the "
                                  "new design ({} kept, {} new)",
                                  st.file, d.points.size(), d.hash.substr(0, 12), db, stored_point_count(r),
-                                 old->design_hash.substr(0, 12), c.dropped, c.kept, c.added),
+                                 old->design_hash.substr(0, 12),
+                                 c.dropped == 1 ? "1 stored run is" : count_of(c.dropped, "stored run") + " are", c.kept,
+                                 c.added),
                      "restore the study file (adding points or levels is fine: a study may grow), rerun "
                      "with --force to replace the stored design (every point reruns), or give another --db");
   }
@@ -215,6 +221,7 @@ int run_sweep(const SweepOptions& o) {
   const Study st = read_study(o.study_file);
   const Design d = expand(st);
   for (const auto& w : d.warnings) std::cerr << "hca sweep: warning: " << w << "\n";
+  for (const auto& n : base_keys_swept(st)) std::cerr << "hca sweep: note: " << n << "\n";
   const std::string db = db_of(st);
   const fs::path results_dir = dir_of(db);
 
@@ -235,9 +242,9 @@ int run_sweep(const SweepOptions& o) {
         if (old && old->design_hash != d.hash) {
           const DesignChange c = compare_designs(r, d);
           note = c.dropped == 0
-                     ? fmt::format("the study grew: {} new runs, {} stored runs kept", c.added, c.kept)
-                     : fmt::format("the stored design DIFFERS: {} stored runs are not in it (sweep would refuse "
-                                   "without --force)", c.dropped);
+                     ? fmt::format("the study grew: {}, {} kept", count_of(c.added, "new run"), count_of(c.kept, "stored run"))
+                     : fmt::format("the stored design DIFFERS: {} not in it (sweep would refuse "
+                                   "without --force)", c.dropped == 1 ? "1 stored run is" : count_of(c.dropped, "stored run") + " are");
         } else {
           note = "stored design unchanged";
         }
@@ -250,8 +257,8 @@ int run_sweep(const SweepOptions& o) {
     std::size_t would = 0, fresh = 0;
     std::set<std::string> counted;
     for (std::size_t p : d.run_points) fresh += statuses.count(d.points[p].run_id) ? 0 : 1;
-    std::cout << fmt::format("# study {} ({}): {} points, {} distinct runs; database {} ({})\n", st.name,
-                             st.file, d.points.size(), d.run_points.size(), db, note);
+    std::cout << fmt::format("# study {} ({}): {}, {}; database {} ({})\n", st.name,
+                             st.file, count_of(d.points.size(), "point"), count_of(d.run_points.size(), "distinct run"), db, note);
     std::cout << "# point run_id status parameters\n";
     for (const auto& p : d.points) {
       std::string s = statuses.count(p.run_id) ? statuses[p.run_id] : "new";
@@ -261,8 +268,8 @@ int run_sweep(const SweepOptions& o) {
       else if (todo && counted.insert(p.run_id).second) ++would;
       std::cout << fmt::format("{} {} {} {}\n", p.index, p.run_id, s, values_text(p.values));
     }
-    std::cout << fmt::format("# would run {} of {} distinct runs{}; {} not in the store yet\n", would,
-                             d.run_points.size(),
+    std::cout << fmt::format("# would run {} of {}{}; {} not in the store yet\n", would,
+                             count_of(d.run_points.size(), "distinct run"),
                              shard ? fmt::format(" (shard {}/{})", shard->index, shard->count) : "", fresh);
     return 0;
   }
@@ -301,9 +308,9 @@ int run_sweep(const SweepOptions& o) {
   store.rebuild_view();
   progress = Progress(todo.size(), o.quiet);
   if (!o.quiet)
-    progress.note(fmt::format("hca sweep: study {}: {} points, {} distinct runs{}; {} to run, {} already done; "
+    progress.note(fmt::format("hca sweep: study {}: {}, {}{}; {} to run, {} already done; "
                               "{}; database {}",
-                              st.name, d.points.size(), d.run_points.size(),
+                              st.name, count_of(d.points.size(), "point"), count_of(d.run_points.size(), "distinct run"),
                               shard ? fmt::format(" (shard {}/{}: {})", shard->index, shard->count, mine.size()) : "",
                               todo.size(), skipped, ex->describe(), db));
   std::size_t in_flight = 0, outcome_names = 0;
@@ -375,8 +382,8 @@ int show_stored_status(const std::string& study_file, const std::string& db, con
   for (const auto& [id, status] : s.run_statuses()) ++count[status];
   std::size_t runs = 0;
   for (const auto& [k, n] : count) runs += n;
-  std::cout << fmt::format("study {} ({}): {} points, {} distinct runs (as stored)\n",
-                           old ? old->name : "?", study_file, points, runs);
+  std::cout << fmt::format("study {} ({}): {}, {} (as stored)\n",
+                           old ? old->name : "?", study_file, count_of(points, "point"), count_of(runs, "distinct run"));
   std::cout << fmt::format("database {}: design as stored; the study file cannot be expanded now ({}), so a "
                            "change of the design cannot be checked\n",
                            db, why);
@@ -406,12 +413,11 @@ int show_status(const std::string& study_file, const std::string& db_opt) {
   const Study& st = *parsed;
   const Design& d = *design;
   const std::string db = db_opt.empty() ? default_db(st.name, shard) : db_opt;
-  std::cout << fmt::format("study {} ({}): {} points, {} distinct runs\n", st.name, study_file,
-                           d.points.size(), d.run_points.size());
-  if (!fs::exists(db)) {
-    std::cout << fmt::format("database {}: not started\n", db);
-    return 0;
-  }
+  std::cout << fmt::format("study {} ({}): {}, {}\n", st.name, study_file,
+                           count_of(d.points.size(), "point"), count_of(d.run_points.size(), "distinct run"));
+  if (!fs::exists(db))  // not started: no store to report on (exit 2, README "Exit codes")
+    throw InputError(SourceLoc{db, 0, 0}, "", "", "no such results store: the study has not been swept yet",
+                     fmt::format("run `hca sweep {}` first, or give the right store with --db PATH", study_file));
   Store s(db, Store::Mode::read);
   const auto old = s.study();
   const auto statuses = s.run_statuses();
@@ -438,10 +444,8 @@ int export_results(const std::string& arg, const std::string& out) {
     export_csv(s, std::cout);
     return 0;
   }
-  const fs::path p(out);
-  if (!p.parent_path().empty()) fs::create_directories(p.parent_path());
-  std::ofstream f(out);
-  if (!f) throw std::runtime_error("cannot write " + out);
+  std::ofstream f;
+  open_output_file(f, out, "--out");
   export_csv(s, f);
   std::cerr << "hca export: wrote " << out << "\n";
   return 0;

@@ -35,4 +35,8 @@ int export_results(const std::string& study_or_db, const std::string& out);
 
 std::string default_db(const std::string& study_name, const std::optional<Shard>& shard);
 
+// "1 run", "2 runs", "0 runs": a count with its noun, singular for exactly one (`many` defaults to
+// `one` + "s").
+std::string count_of(std::size_t n, const std::string& one, const std::string& many = "");
+
 }  // namespace hca::sweep

@@ -186,7 +186,9 @@ Store::Store(const std::string& path, Mode mode) : path_(path) {
                                ": another hca process is writing it (lock " + lock + " is held)");
     }
   } else if (!std::filesystem::exists(path)) {
-    throw std::runtime_error("results store " + path + " does not exist (run `hca sweep` first)");
+    throw InputError(SourceLoc{path, 0, 0}, "", "", "no such results store: the file does not exist",
+                     "the store of a study that has been swept (run `hca sweep STUDY.toml` first), or the right "
+                     "store with --db PATH");
   } else if (std::filesystem::is_regular_file(path) && std::filesystem::file_size(path) == 0) {
     throw InputError(SourceLoc{path, 0, 0}, "", "",
                      "the results store is an empty file (0 bytes): no sweep has written it (a copy or "

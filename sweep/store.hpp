@@ -104,7 +104,9 @@ class Store {
 // Copies the `results` view to CSV (header = column names; numbers as %.17g; text quoted).
 void export_csv(Store& store, std::ostream& out);
 // Merges shard databases of one study into `out` (which may exist: it is merged too).
-void merge_stores(const std::string& out, const std::vector<std::string>& inputs);
+// Inputs whose study names (study.name) differ are refused unless `force`; a failed merge leaves
+// OUT as it was and removes what it made (OUT.merging, and OUT.lock when this merge created it).
+void merge_stores(const std::string& out, const std::vector<std::string>& inputs, bool force = false);
 
 std::string now_utc();
 // Whether a store could be written here: its folder is writable, and the file (if it exists).

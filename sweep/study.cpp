@@ -12,6 +12,20 @@
 #include <sstream>
 
 namespace hca::sweep {
+
+const char* const kStudyNameRule =
+    "any valid file name, spaces and non-ASCII letters included: not empty, not \".\" or \"..\", no '/' and no "
+    "NUL, at most 255 bytes (it names the folder results/<name>/)";
+
+std::string study_name_problem(const std::string& name) {
+  if (name.empty()) return "it is empty";
+  if (name == "." || name == "..") return "\"" + name + "\" is not a folder name of its own";
+  if (name.find('/') != std::string::npos) return "it holds a '/'";
+  if (name.find('\0') != std::string::npos) return "it holds a NUL character";
+  if (name.size() > 255) return std::to_string(name.size()) + " bytes, more than 255";
+  return "";
+}
+
 namespace {
 
 [[noreturn]] void fail(const SourceLoc& w, const std::string& key, const std::string& value,
@@ -33,10 +47,9 @@ void read_settings(Study& st, const toml::table& t, const std::string& file) {
   }
   if (const auto* n = t.get("name")) {
     auto s = n->value<std::string>();
-    static const std::regex ok("[A-Za-z0-9][A-Za-z0-9._-]*");
-    if (!s || !std::regex_match(*s, ok))
-      fail(loc_of(*n, file), "study.name", s ? "\"" + *s + "\"" : "", "not a valid study name",
-           "letters, digits, '.', '_', '-' (it names the results folder)");
+    if (!s) fail(loc_of(*n, file), "study.name", "", "expected a string", kStudyNameRule);
+    if (const std::string why = study_name_problem(*s); !why.empty())
+      fail(loc_of(*n, file), "study.name", "\"" + *s + "\"", "not a valid study name: " + why, kStudyNameRule);
     st.name = *s;
   }
   if (const auto* n = t.get("description")) {
@@ -243,6 +256,21 @@ std::string unreadable_path(const std::string& p) {
 }
 }  // namespace
 
+std::vector<std::string> base_keys_swept(const Study& st) {
+  std::vector<std::string> notes;
+  for (const Factor& f : st.factors) {
+    if (f.kind == "replicates") continue;
+    for (const std::string& key : f.keys) {
+      const auto it = st.base.values().find(key);
+      if (it == st.base.values().end()) continue;
+      notes.push_back(fmt::format("{} = {} is set in the base scene at {} and swept by the {} factor at {}: the "
+                                  "factor's values are used, the base's is not",
+                                  key, to_string(it->second.value), it->second.where.str(), f.kind, f.where.str()));
+    }
+  }
+  return notes;
+}
+
 Study read_study(const std::string& path) {
   Study st;
   st.file = path;
@@ -254,6 +282,9 @@ Study read_study(const std::string& path) {
     st.text = ss.str();
   }
   st.name = std::filesystem::path(path).stem().string();
+  if (const std::string why = study_name_problem(st.name); !why.empty())  // the same rule as [study] name
+    fail(SourceLoc{path, 0, 0}, "study.name", "\"" + st.name + "\"",
+         "the file's stem is not a valid study name: " + why, std::string(kStudyNameRule) + "; or set [study] name");
   toml::table root;
   try {
     root = toml::parse(st.text, path);

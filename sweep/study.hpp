@@ -18,6 +18,12 @@ class node;
 
 namespace hca::sweep {
 
+// The one rule for a study's name, explicit ([study] name) or the file's stem: a valid file name
+// (it names results/<name>/). "" when `name` is allowed, else why not; kStudyNameRule says what is.
+std::string study_name_problem(const std::string& name);
+extern const char* const kStudyNameRule;
+
+
 // One value a factor level gives to one key (a scene key or a study variable).
 struct Assign {
   std::string key;
@@ -65,6 +71,10 @@ struct Study {
 };
 
 Study read_study(const std::string& path);
+// One line per key that the base scene sets and a factor sweeps (the factor's levels win):
+// "KEY: set in the base scene at FILE:LINE:COL and swept by the grid factor at FILE:LINE:COL ...".
+// A replicates factor is left out (it starts from the base's scene.seed by design).
+std::vector<std::string> base_keys_swept(const Study& st);
 
 // Helpers shared by the factor readers.
 SourceLoc loc_of(const toml::node& n, const std::string& file);

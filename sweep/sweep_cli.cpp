@@ -68,11 +68,13 @@ void add_cli(CLI::App& app) {
   {
     auto out = std::make_shared<std::string>();
     auto ins = std::make_shared<std::vector<std::string>>();
+    auto force = std::make_shared<bool>(false);
     auto* c = app.add_subcommand("merge", "merge shard databases of one study into OUT");
     c->add_option("out", *out, "output database (created, or merged into)")->required();
     c->add_option("inputs", *ins, "shard databases")->required();
-    c->callback([out, ins] {
-      merge_stores(*out, *ins);
+    c->add_flag("--force", *force, "merge stores whose study names differ (refused without it)");
+    c->callback([out, ins, force] {
+      merge_stores(*out, *ins, *force);
       std::cerr << "hca merge: wrote " << *out << "\n";
     });
   }

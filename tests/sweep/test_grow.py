@@ -27,7 +27,7 @@ expect(len(first) == 2, "2 runs of the small design")
 # One more level: the dry run names the new run; the sweep keeps the stored ones.
 p = T.hca("sweep", more, "--db", db, "--dry-run", check=False)
 new_lines = [l for l in p.stdout.splitlines() if not l.startswith("#") and l.split()[2] == "new"]
-expect(p.returncode == 0 and "the study grew: 1 new runs, 2 stored runs kept" in p.stdout and len(new_lines) == 1
+expect(p.returncode == 0 and "the study grew: 1 new run, 2 stored runs kept" in p.stdout and len(new_lines) == 1
        and "loading.strain_rate=100" in new_lines[0] and "# would run 1 of 3" in p.stdout, "dry run of a grown study", p)
 p = T.hca("sweep", more, "--db", db, check=False)
 after = dict(T.query(db, "SELECT run_id, finished_at || session FROM runs"))

@@ -1,6 +1,6 @@
 """A merge that fails changes nothing (it merges into OUT.merging and renames that over OUT at the end): with a mismatched (different study) or damaged second input,
 OUT stays byte-identical (or absent if it did not exist), no temporary file stays behind, and the
-exit status is non-zero with a message. A good merge afterwards still works."""
+exit status is non-zero with a message; a failed merge into a new OUT leaves no OUT.lock. A good merge afterwards still works."""
 import hashlib
 import os
 import sys
@@ -34,9 +34,10 @@ def check(name, out, inputs, expect):
     global failures
     before = digest(out)
     p = T.hca("merge", out, *inputs, check=False)
-    # Only OUT's lock file (not a store: a sweep leaves one too) may be left next to OUT.
+    # Only OUT's lock file (not a store: a sweep or a good merge leaves one too) may be left next to
+    # an OUT that existed; a failed merge into a new OUT removes the lock it created.
     ok = p.returncode != 0 and expect in p.stderr and digest(out) == before and \
-        set(leftovers(out)) <= {os.path.basename(out) + ".lock"}
+        set(leftovers(out)) <= ({os.path.basename(out) + ".lock"} if before is not None else set())
     print(f"{'ok' if ok else 'FAIL'}: {name}: exit {p.returncode}, OUT "
           f"{'absent' if before is None else 'unchanged'} ({leftovers(out)}): {p.stderr.strip()[:200]}")
     failures += not ok
