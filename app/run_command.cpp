@@ -64,17 +64,22 @@ void add_run_command(CLI::App& app) {
                        "at least one key, e.g. [scene] kind = \"uniaxial\" for the default scene");
     refuse_fluid_keys_on_dry_scene(params);
     const Scene scene = resolve_scene(params);
-    {  // the output folder, checked before the run (not after it, with a raw filesystem error)
+    {  // the output folder, checked before the run (not after it, with a raw filesystem error);
+       // not created here: a run refused at set-up writes nothing
       std::error_code ec;
-      const std::filesystem::path out(args->out);
+      const std::filesystem::path out = std::filesystem::absolute(args->out, ec);
+      const std::string allowed = "a folder to write summary.json and series.csv into (created if missing)";
       if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
-        throw InputError(SourceLoc{"--out", 0, 0}, "--out", args->out, "this is a file, not a folder",
-                         "a folder to write summary.json and series.csv into (created if missing)");
-      std::filesystem::create_directories(out, ec);
-      if (ec || !std::filesystem::is_directory(out))
-        throw InputError(SourceLoc{"--out", 0, 0}, "--out", args->out,
-                         "the folder cannot be created (" + (ec ? ec.message() : std::string("?")) + ")",
-                         "a folder to write summary.json and series.csv into (created if missing)");
+        throw InputError(SourceLoc{"--out", 0, 0}, "--out", args->out, "this is a file, not a folder", allowed);
+      for (auto up = out.parent_path(); !up.empty(); up = up.parent_path()) {
+        if (std::filesystem::exists(up, ec)) {
+          if (!std::filesystem::is_directory(up, ec))
+            throw InputError(SourceLoc{"--out", 0, 0}, "--out", args->out,
+                             "the folder cannot be created: " + up.string() + " is a file, not a folder", allowed);
+          break;
+        }
+        if (up == up.parent_path()) break;
+      }
     }
     RunOptions opt;
     opt.out_dir = args->out;

@@ -245,7 +245,8 @@ TEST(Cli, FitWritesJsonAndBadLawExits2) {
         }
         const std::string err = testing::internal::GetCapturedStderr();
         EXPECT_EQ(code, 2);
-        EXPECT_HAS(err, "hca fit: error: unknown law 'nope'; known laws: logistic, dilatancy, dilatancy_sum, shear, collapse");
+        EXPECT_HAS(err, "hca fit: error: --law 'nope' is not a law `hca fit` knows (allowed: logistic, dilatancy, dilatancy_sum, "
+                             "shear, collapse, c_solid)");
     }
 }
 
