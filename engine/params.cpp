@@ -48,7 +48,32 @@ std::string to_string(const ParamValue& v) {
   return std::visit(V{}, v);
 }
 
+namespace {
+std::string base_allowed_text(const ParamSpec& s);
+
+std::string interval_text(double lo, double hi, bool lo_open, bool hi_open) {
+  if (std::isinf(hi)) return fmt::format("{} {:.4g}", lo_open ? ">" : ">=", lo);
+  if (std::isinf(lo)) return fmt::format("{} {:.4g}", hi_open ? "<" : "<=", hi);
+  return fmt::format("{}{:.4g}, {:.4g}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+}
+}  // namespace
+
 std::string ParamSpec::allowed_text() const {
+  std::string out = base_allowed_text(*this);
+  if (!range_rule.empty()) out += "; " + range_rule;
+  for (const RangeCase& c : range_cases)
+    out += fmt::format("; {} {}", c.when.empty() ? "at the defaults:" : c.when + ":",
+                       interval_text(c.lo, c.hi, c.lo_open, c.hi_open));
+  return out;
+}
+
+namespace {
+std::string base_allowed_text(const ParamSpec& s) {
+  const auto type = s.type;
+  const auto& choices = s.choices;
+  const auto& unit = s.unit;
+  const double lo = s.lo, hi = s.hi;
+  const bool lo_open = s.lo_open;
   switch (type) {
     case ParamType::boolean: return "true or false";
     case ParamType::text: {
@@ -69,6 +94,7 @@ std::string ParamSpec::allowed_text() const {
   }
   return "";
 }
+}  // namespace
 
 std::vector<double> parse_real_list(const std::string& canonical) {
   std::vector<double> out;

@@ -48,6 +48,20 @@ enum class ParamType { real, integer, boolean, text, real_list };
 using ParamValue = std::variant<bool, std::int64_t, double, std::string>;
 std::string to_string(const ParamValue& v);
 
+// A range that other keys narrow: resolve_scene (or the kind's resolver) enforces it, not
+// ParamSet::set. The range it gives in one setting of the other keys: their defaults (`when`
+// empty, with a [fluid] table), or the defaults with `sets` applied ("key=value" overrides; a
+// setting that names scene.kind is a scene of that kind), or a dry scene (`dry`: no [fluid]
+// table). The bounds are rounded to 4 significant digits; tests/engine/test_param_ranges.cpp
+// checks each against resolve_scene.
+struct RangeCase {
+  std::string when;               // how the setting reads in `allowed_text()` ("" = the defaults)
+  std::vector<std::string> sets;  // its overrides
+  bool dry = false;               // without a [fluid] table
+  double lo = 0, hi = 0;          // the range there, the ends open or closed
+  bool lo_open = false, hi_open = false;
+};
+
 // One registered key.
 struct ParamSpec {
   std::string key;       // "table.snake_case"
@@ -66,6 +80,10 @@ struct ParamSpec {
   // The scene kind that owns the key ("" for the keys every kind reads): set by the registry for
   // the keys a kind registers (ProtocolSpec::add_keys); a scene of another kind refuses it.
   std::string kind;
+  // What narrows the range beyond [lo, hi] (a rule on other keys, or when the key is refused), and
+  // the range it gives in named settings; both shown by `allowed_text()`.
+  std::string range_rule;
+  std::vector<RangeCase> range_cases;
   std::string allowed_text() const;
 };
 
@@ -80,6 +98,10 @@ ParamSpec nonneg(std::string key, std::string unit, std::string doc);    // [0, 
 ParamSpec integer(std::string key, double lo, double hi, std::string doc, bool identity = true);
 ParamSpec text(std::string key, std::vector<std::string> choices, std::string doc, bool identity = true);
 ParamSpec boolean(std::string key, std::string doc, bool identity = true);
+// A range that other keys narrow, on the last key of `registry` (ParamSpec::range_rule, range_cases).
+void narrow(std::vector<ParamSpec>& registry, std::string rule, std::vector<RangeCase> cases = {});
+RangeCase at(std::string when, std::vector<std::string> sets, double lo, double hi, bool lo_open,
+             bool hi_open, bool dry = false);
 // The material keys of a table ("solid", or a kind's own material table).
 void add_material(std::vector<ParamSpec>& registry, const std::string& table);
 }  // namespace keys

@@ -42,9 +42,11 @@ Material read_material(SceneReader& g, const std::string& t, const Material& d) 
     throw InputError(g.where(t + ".bulk_modulus"), t + ".young_modulus, " + t + ".bulk_modulus",
                      fmt::format("{}, {}", m.young_modulus_Pa, m.bulk_modulus_Pa),
                      fmt::format("give Poisson's ratio nu = (3K - E)/(6K) = {:.4g}", nu),
-                     "E and K with nu in (-1, 0.5), i.e. E/3 < K, E < 9K");
+                     "E and K with nu in (-1, 0.5), i.e. E < 9K");
   }
-  if (!(m.grain_bulk_modulus_Pa >= m.bulk_modulus_Pa)) {
+  // a = 1 - K/Ks acts only through the pore fluid (pair_biot_pressure is 0 when dry): a dry scene
+  // is not refused for a Ks it never uses
+  if (g.set.has_table("fluid") && !(m.grain_bulk_modulus_Pa >= m.bulk_modulus_Pa)) {
     throw InputError(g.where(t + ".grain_bulk_modulus"), t + ".grain_bulk_modulus",
                      fmt::format("{}", m.grain_bulk_modulus_Pa),
                      "gives a Biot coefficient a = 1 - K/Ks below 0",
@@ -122,7 +124,7 @@ void check_sample(SceneReader& g, const Scene& s) {
   const double rows = s.height_m / (s.element_size_m * std::sqrt(3.0) / 2);
   if (rows < 3) {
     throw InputError(g.where("sample.height"), "sample.height", fmt::format("{}", s.height_m),
-                     "fewer than 3 element rows fit", "H >= 1.8 d");
+                     "fewer than 3 element rows fit", "H >= 3 (sqrt(3)/2) d = 2.598 d");
   }
   if (w_over_d * rows > 5e7) {
     throw InputError(g.where("sample.element_size"), "sample.element_size",

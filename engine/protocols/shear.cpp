@@ -56,6 +56,9 @@ void ShearProtocol::add_keys(std::vector<ParamSpec>& v) {
   v.push_back(positive("sample.interface_width", "m",
                        "shear: L0, the interface layer's width (default 0.052 L; rounded to whole "
                        "rows)"));
+  narrow(v, "at least half a row spacing (sqrt(3)/2) d, leaving at least 3 rows per block (rounded "
+            "to whole rows)",
+         {at("", {}, 5.208e-5, 9.531e-3, false, true)});
   v.push_back(nonneg("loading.normal_stress", "Pa",
                      "shear: sigma_N pressed on the surfaces in stage 1 and held (default 41.7e6)"));
   add_material(v, "interface");  // the layer; every key defaults to the solid's

@@ -78,7 +78,7 @@ void UniaxialProtocol::resolve(SceneReader& g, Scene& s) {
                        fmt::format("loading.mode = \"{}\" needs the stress to hold", mode),
                        "a number > 0 Pa");
     u.target_stress_Pa = g.real("loading.target_stress", 0);
-    if (!g.given("run.max_time"))
+    if (!(g.given("run.max_time") && std::get<double>(g.set.find("run.max_time")->value) > 0))
       throw InputError(g.where("loading.mode"), "run.max_time", "",
                        fmt::format("a {}-controlled run needs its duration", mode),
                        "a number > 0 s");

@@ -25,7 +25,7 @@ expect 2 "not a regular file" -- run /dev/null --out "$tmp/o7"
 expect 2 "cannot be opened: File name too long" -- run "$tmp/$(printf 'x%.0s' $(seq 1 300)).toml" --out "$tmp/o7"
 expect 2 "the scene is empty" -- run "$tmp/empty.toml" --out "$tmp/o7"
 expect 2 "this scene is dry" -- run "$SCN/uniaxial-dry.toml" --set solid.permeability=1e-15 --out "$tmp/o7"
-expect 2 "stable bound" -- run "$SCN/uniaxial-dry.toml" --set numerics.dt_safety=0.5 --out "$tmp/o7"
+expect 2 "stable bound" -- run "$SCN/uniaxial-dry.toml" --set numerics.dt_safety=0.35 --out "$tmp/o7"
 expect 2 "stable bound" -- run "$SCN/uniaxial-dry.toml" --set numerics.damping_ratio=1 --out "$tmp/o7"
 expect 2 "sub-steps per mechanical step" -- run "$SCN/uniaxial-wet.toml" --set sample.element_size=0.001 \
   --set solid.permeability=1e-3 --set fluid.filtration=explicit --out "$tmp/o7"
