@@ -77,9 +77,9 @@ std::string base_allowed_text(const ParamSpec& s) {
   switch (type) {
     case ParamType::boolean: return "true or false";
     case ParamType::text: {
-      std::string s;
-      for (const auto& c : choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
-      return "one of " + s;
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+      return "one of " + list;
     }
     case ParamType::integer:
       return fmt::format("an integer in [{}, {}]", lo, hi);
