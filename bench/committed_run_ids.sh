@@ -10,7 +10,8 @@ fail=0 n=0
 for db in $(git ls-files 'results/*/study.sqlite'); do
   name=$(basename "$(dirname "$db")")
   study=studies/$name.toml
-  [ -f "$study" ] || { echo "FAIL: $db: no $study"; fail=1; continue; }
+  [ -f "$study" ] || study=bench/$name.toml
+  [ -f "$study" ] || { echo "FAIL: $db: no studies/$name.toml or bench/$name.toml"; fail=1; continue; }
   last=$("$HCA" sweep "$study" --db "$db" --dry-run | tail -1)
   n=$((n + 1))
   case "$last" in

@@ -83,14 +83,14 @@ def main():
         out.append("")
         out.append("| configuration | run time (s, 4 cases) | worst error of converged quantities (% of amplitude) | statuses |")
         out.append("|---|---|---|---|")
-        best = None
+        best, all_complete = None, True
         for c, name in CONFIGS.items():
             wall, worst, statuses, complete = 0.0, 0.0, [], True
             for case, _ in CASES:
                 r = runs[(h, case)].get(c)
-                if r is None:
+                if r is None or r.get("wall_s", "") == "":  # not in the store, pending or running
                     complete = False
-                    statuses.append("not run")
+                    statuses.append(r["status"] if r else "not run")
                     continue
                 wall += float(r["wall_s"])
                 statuses.append(r["status"])
@@ -102,14 +102,16 @@ def main():
                         complete = False
                         continue
                     worst = max(worst, abs(v - rv) / amp)
+            all_complete &= complete
             err = f"{100 * worst:.2f}" if complete else "incomplete"
             out.append(f"| {c}: {name} | {wall:.0f} | {err} | {', '.join(statuses)} |")
             if complete and c != 2 and worst <= BUDGET and (best is None or wall < best[1]):
                 best = (c, wall)
         out.append("")
         out.append(f"Chosen setting at h = {h / 1e9:g} GPa: "
-                   + (f"configuration {best[0]} ({CONFIGS[best[0]]}), {best[1]:.0f} s for the four cases.\n"
-                      if best else "none yet (no complete configuration within 2 % of the amplitude).\n"))
+                   + (f"configuration {best[0]} ({CONFIGS[best[0]]}), {best[1]:.0f} s for the four cases.\n" if best
+                      else "none: no configuration but the reference is within 2 % of the amplitude.\n" if all_complete
+                      else "none yet (no complete configuration within 2 % of the amplitude).\n"))
     text = "\n".join(out) + "\n"
     if a.out:
         open(a.out, "w").write(text)
