@@ -23,7 +23,8 @@ import sys
 from collections import defaultdict
 
 CONFIGS = {0: "96 spacings, 50 1/s (default)", 1: "48 spacings, 50 1/s", 2: "192 spacings, 50 1/s",
-           3: "96 spacings, 12.5 1/s", 4: "96 spacings, 200 1/s", 5: "96 spacings, 12.5 1/s mass-scaled to 50"}
+           3: "96 spacings, 12.5 1/s", 4: "96 spacings, 200 1/s", 5: "96 spacings, 12.5 1/s mass-scaled to 50",
+           6: "96 spacings, 25 1/s", 7: "96 spacings, 100 1/s"}
 CASES = [("2e11", "A' = 2e5 MPa"), ("2e8", "A' = 200 MPa"), ("2e6", "A' = 2 MPa"), ("k0", "k = 0")]
 QUANTITIES = [("strength_Pa", "tau_c"), ("first_failure_stress_Pa", "first failure")]
 BUDGET = 0.02
