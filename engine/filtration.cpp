@@ -100,7 +100,6 @@ void Simulation::setup_fluid() {
   e_.pressure_applied.assign(N, f.initial_pressure_Pa);
   e_.boundary_conductance.assign(N, 0.0);
   e_.storage.assign(N, 0.0);
-  e_.fluid_dm.assign(N, 0.0);
   e_.density.assign(N, 0.0);
   e_.reservoir.assign(N, 0);
   e_.hold_pressure.assign(N, f.boundary_pressure_Pa);
@@ -221,7 +220,13 @@ void Simulation::setup_fluid() {
                                  kMaxExplicitSubsteps));
   stages_.implicit_filtration = mode == "implicit";
   stages_.filtration_substeps = stages_.implicit_filtration ? 1 : std::max(1, int(n_needed));
-  if (stages_.implicit_filtration) setup_implicit();
+  if (stages_.implicit_filtration) {
+    setup_implicit();
+  } else {
+    lanes_.density_pressure.resize(N);
+    lanes_.mass_moved.resize(N);
+    lanes_.volume_storage.resize(N);
+  }
 }
 
 void Simulation::setup_implicit() {
@@ -310,7 +315,8 @@ void Simulation::filtration() {
     // the explicit bound follows the storage, which shrinks where pores close (a crushed element
     // after failure): re-derive it every step, and take a backward-Euler step instead when it
     // would need more than 8x the set-up sub-steps
-    const double n_needed = std::ceil(dt_ / (scene_.fluid->substep_safety * explicit_bound()));
+    const double bound = pack_filtration_lanes();
+    const double n_needed = std::ceil(dt_ / (scene_.fluid->substep_safety * bound));
     if (!(n_needed <= 8.0 * stages_.filtration_substeps)) {
       if (!implicit_) setup_implicit();
       filtration_implicit();
@@ -329,37 +335,69 @@ void Simulation::filtration() {
   }
 }
 
-// Explicit sub-steps. Each sub-step moves mass with the pressures of the previous one; the
-// pressures used for the fluxes follow the moved mass through the fixed-strain storage (feedback
-// of the "stress" rule included, model.md 11.13); the element stage of the next step recomputes
-// the pressure exactly from the masses.
+// The explicit sub-steps' workspace from the element columns, and on the same densities the
+// stability bound of explicit_bound() (the same value).
+double Simulation::pack_filtration_lanes() {
+  Lanes2* __restrict rho_p = lanes_.density_pressure.data();
+  Lanes2* __restrict m_moved = lanes_.mass_moved.data();
+  Lanes2* __restrict v_s = lanes_.volume_storage.data();
+  double bound = 1e300;
+  for (std::size_t i = 0; i < e_.size(); ++i) {
+    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
+    rho_p[i] = Lanes2{rho, e_.pore_pressure[i]};
+    m_moved[i] = Lanes2{e_.fluid_mass[i], 0.0};
+    v_s[i] = Lanes2{e_.pore_volume[i], e_.storage[i]};
+    if (e_.reservoir[i] || conductance_sum_[i] <= 0) continue;
+    bound = std::min(bound, e_.storage[i] / (rho * conductance_sum_[i]));
+  }
+  return bound;
+}
+
+// Explicit sub-steps on the packed workspace (pack_filtration_lanes). Each sub-step moves mass
+// with the pressures of the previous one; the pressures used for the fluxes follow the moved mass
+// through the fixed-strain storage (feedback of the "stress" rule included, model.md 11.13); the
+// element stage of the next step recomputes the pressure exactly from the masses. A pair's flux
+// enters the mass and the moved mass of both elements in one lane-wise add.
 void Simulation::filtration_explicit(int n) {
   fluid_.max_substeps = std::max<std::int64_t>(fluid_.max_substeps, n);
   const double h = dt_ / n, Pb = scene_.fluid->boundary_pressure_Pa;
   const std::size_t N = e_.size(), P = p_.size();
+  Lanes2* __restrict rho_p = lanes_.density_pressure.data();
+  Lanes2* __restrict m_moved = lanes_.mass_moved.data();
+  const Lanes2* __restrict v_s = lanes_.volume_storage.data();
+  const double* __restrict conductance = p_.conductance.data();
+  const std::uint32_t* __restrict pi = p_.i.data();
+  const std::uint32_t* __restrict pj = p_.j.data();
+  const std::uint8_t* __restrict reservoir = e_.reservoir.data();
   double inflow = 0;
   for (int s = 0; s < n; ++s) {
-    for (std::size_t i = 0; i < N; ++i) e_.density[i] = e_.fluid_mass[i] / e_.pore_volume[i];
     for (std::size_t q = 0; q < P; ++q) {
-      const auto i = p_.i[q], j = p_.j[q];
-      const double rho = 0.5 * (e_.density[i] + e_.density[j]);
-      const double dm = h * rho * p_.conductance[q] * (e_.pore_pressure[j] - e_.pore_pressure[i]);
-      e_.fluid_mass[i] += dm;
-      e_.fluid_mass[j] -= dm;
-      e_.fluid_dm[i] += dm;
-      e_.fluid_dm[j] -= dm;
+      const auto i = pi[q], j = pj[q];
+      const Lanes2 a = rho_p[i], b = rho_p[j];
+      const double rho = 0.5 * (a[0] + b[0]);
+      const double dm = h * rho * conductance[q] * (b[1] - a[1]);
+      const Lanes2 both = {dm, dm};
+      m_moved[i] += both;
+      m_moved[j] -= both;
     }
     for (const auto i : boundary_elements_) {
-      const double dm = h * e_.density[i] * e_.boundary_conductance[i] * (Pb - e_.pore_pressure[i]);
-      e_.fluid_mass[i] += dm;
-      e_.fluid_dm[i] += dm;
+      const double dm = h * rho_p[i][0] * e_.boundary_conductance[i] * (Pb - rho_p[i][1]);
+      m_moved[i] += Lanes2{dm, dm};
       inflow += dm;
     }
+    // {m / V_pore, moved / storage}: the next sub-step's density, and the pressure change
+    // (reservoirs are held)
     for (std::size_t i = 0; i < N; ++i) {
-      if (!e_.reservoir[i])
-        e_.pore_pressure[i] = std::max(0.0, e_.pore_pressure[i] + e_.fluid_dm[i] / e_.storage[i]);
-      e_.fluid_dm[i] = 0;
+      const Lanes2 r = m_moved[i] / v_s[i];
+      const double p_old = rho_p[i][1];
+      const double p_new = std::max(0.0, p_old + r[1]);
+      rho_p[i] = Lanes2{r[0], reservoir[i] ? p_old : p_new};
+      m_moved[i] = Lanes2{m_moved[i][0], 0.0};
     }
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    e_.fluid_mass[i] = m_moved[i][0];
+    e_.pore_pressure[i] = rho_p[i][1];
   }
   fluid_.reservoir_inflow_kg += inflow;
 }

@@ -179,6 +179,7 @@ class Simulation {
   void filtration_implicit();
   void hold_reservoirs();
   double explicit_bound() const;
+  double pack_filtration_lanes();
   double pair_biot_pressure(std::uint32_t i, std::uint32_t j) const;
 
   Scene scene_;
@@ -194,6 +195,7 @@ class Simulation {
   std::vector<GroupStep> group_step_;  // one per group (no allocation in the step)
   Elements e_;
   Pairs p_;
+  FiltrationLanes lanes_;
   StageList stages_;
   std::vector<std::uint32_t> plastic_elements_, plastic_pairs_;
   // min sigma_c of the breakable pairs (set-up; infinite without any)

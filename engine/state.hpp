@@ -14,6 +14,19 @@ struct ForceSums {
   double fx, fy, torque, unused;
 };
 
+// Two doubles side by side, operated on lane by lane: each lane takes the IEEE operation the
+// scalar code would, so results are bitwise those of scalar code, with half the loads, stores
+// and arithmetic instructions where two columns always change together.
+typedef double Lanes2 __attribute__((vector_size(16)));
+
+// Workspace of the explicit filtration's sub-steps (fluid scenes with explicit filtration; empty
+// otherwise), per element: what the sub-step loop reads or changes together, packed in lanes.
+struct FiltrationLanes {
+  std::vector<Lanes2> density_pressure;  // {m / V_pore (kg/m³), P (Pa)} at the sub-step's start
+  std::vector<Lanes2> mass_moved;        // {fluid mass (kg), mass moved in this sub-step (kg)}
+  std::vector<Lanes2> volume_storage;    // {V_pore (m³), storage dm/dP (kg/Pa)} of the step
+};
+
 struct Elements {
   // kinematics (leapfrog: velocities live at half steps)
   // (no rotation angle: the pair law needs only the rotation rate, and nothing reads the angle)
@@ -42,10 +55,11 @@ struct Elements {
   std::vector<double> gamma_p, theta_p, ret_m, ret_mean_tr, ret_mean_fin;
   // pore fluid (only in a scene with a [fluid] table): pore volume (m³), fluid mass (kg),
   // absolute pore pressure (Pa), the pressure the stresses carry (Pa), boundary conductance to the
-  // reservoir (m²/(Pa s)), fixed-strain storage dm/dP (kg/Pa), reservoir flag (held at the
-  // boundary pressure), and a flag for elements at a floor this step (P = 0 or closed pores)
+  // reservoir (m²/(Pa s)), fixed-strain storage dm/dP (kg/Pa), fluid density m/V_pore (kg/m³,
+  // a scratch column of the implicit filtration), reservoir flag (held at the boundary
+  // pressure), and a flag for elements at a floor this step (P = 0 or closed pores)
   std::vector<double> pore_volume, fluid_mass, pore_pressure, pressure_applied;
-  std::vector<double> boundary_conductance, storage, fluid_dm, density;
+  std::vector<double> boundary_conductance, storage, density;
   std::vector<double> permeability;  // k of the element (m²); pairs use the harmonic mean
   std::vector<double> hold_pressure;  // the pressure a reservoir element is held at (Pa)
   std::vector<std::uint8_t> reservoir, floored;
