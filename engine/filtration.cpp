@@ -226,6 +226,8 @@ void Simulation::setup_fluid() {
     lanes_.density_pressure.resize(N);
     lanes_.mass_moved.resize(N);
     lanes_.volume_storage.resize(N);
+    lanes_.pair_ij.resize(P);
+    for (std::size_t q = 0; q < P; ++q) lanes_.pair_ij[q] = p_.i[q] | std::uint64_t(p_.j[q]) << 32;
   }
 }
 
@@ -366,13 +368,12 @@ void Simulation::filtration_explicit(int n) {
   Lanes2* __restrict m_moved = lanes_.mass_moved.data();
   const Lanes2* __restrict v_s = lanes_.volume_storage.data();
   const double* __restrict conductance = p_.conductance.data();
-  const std::uint32_t* __restrict pi = p_.i.data();
-  const std::uint32_t* __restrict pj = p_.j.data();
-  const std::uint8_t* __restrict reservoir = e_.reservoir.data();
+  const std::uint64_t* __restrict pair_ij = lanes_.pair_ij.data();
   double inflow = 0;
   for (int s = 0; s < n; ++s) {
     for (std::size_t q = 0; q < P; ++q) {
-      const auto i = pi[q], j = pj[q];
+      const std::uint64_t ij = pair_ij[q];
+      const auto i = std::uint32_t(ij), j = std::uint32_t(ij >> 32);
       const Lanes2 a = rho_p[i], b = rho_p[j];
       const double rho = 0.5 * (a[0] + b[0]);
       const double dm = h * rho * conductance[q] * (b[1] - a[1]);
@@ -385,15 +386,14 @@ void Simulation::filtration_explicit(int n) {
       m_moved[i] += Lanes2{dm, dm};
       inflow += dm;
     }
-    // {m / V_pore, moved / storage}: the next sub-step's density, and the pressure change
-    // (reservoirs are held)
+    // {m / V_pore, moved / storage}: the next sub-step's density, and the pressure change;
+    // reservoirs are held (their pressure, which filtration leaves alone, is put back)
     for (std::size_t i = 0; i < N; ++i) {
       const Lanes2 r = m_moved[i] / v_s[i];
-      const double p_old = rho_p[i][1];
-      const double p_new = std::max(0.0, p_old + r[1]);
-      rho_p[i] = Lanes2{r[0], reservoir[i] ? p_old : p_new};
+      rho_p[i] = Lanes2{r[0], std::max(0.0, rho_p[i][1] + r[1])};
       m_moved[i] = Lanes2{m_moved[i][0], 0.0};
     }
+    for (const auto i : reservoir_elements_) rho_p[i][1] = e_.pore_pressure[i];
   }
   for (std::size_t i = 0; i < N; ++i) {
     e_.fluid_mass[i] = m_moved[i][0];

@@ -218,9 +218,10 @@ std::vector<ParamSpec> build() {
   v.back().identity_neutral = "0.0";
   narrow(v, "above 0 only in a strain-rate-driven test (not uniaxial loading.mode = \"stress\" or "
             "\"force\"); above loading.strain_rate, the scaled test's inertia number "
-            "eps_dot H E / (c_P sigma_c) at most 0.045",
+            "eps_dot H E / (c_P sigma_c) at most the kind's measured quasi-static one (uniaxial "
+            "0.045, shear 0.037)",
          {at("", {}, 0, 27.52, false, false),
-          at("in a shear scene", {"scene.kind=shear"}, 0, 60.91, false, false),
+          at("in a shear scene", {"scene.kind=shear"}, 0, 50.08, false, false),
           at("loading.mode = \"stress\"", {"loading.mode=stress", "loading.target_stress=1e6", "run.max_time=1"},
              0, 0, false, false)});
   v.push_back(text("numerics.damping", {"pair_viscous", "local", "none"}, "damping law"));

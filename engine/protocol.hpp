@@ -127,6 +127,11 @@ struct ProtocolSpec {
   // The defaults of the solid.* keys for this kind.
   Material (*solid_defaults)();
   const char* default_pore_volume_rule;
+  // The largest inertia number eps_dot_eff H E / (c_P sigma_c) (wave transit over loading time,
+  // H the sample's height) at which this kind's outcomes were measured quasi-static: a
+  // mass-scaled run may take at most this (numerics.inertia_strain_rate; docs/model.md
+  // "Mass scaling").
+  double quasi_static_inertia_number;
   // Reads the protocol's own keys into the scene (Scene::loading's common part, its
   // ProtocolParams); throws InputError.
   void (*resolve)(SceneReader& reader, Scene& scene);

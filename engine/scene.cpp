@@ -208,15 +208,15 @@ void check_mass_scaling(SceneReader& g, const Scene& s) {
   const double eps_ref = s.solid.compressive_strength_Pa / s.solid.young_modulus_Pa;
   const double rate = std::max(s.loading.strain_rate_1_s, s.numerics.inertia_strain_rate_1_s);
   const double inertia_number = rate * s.height_m / (cp * eps_ref);
-  if (s.numerics.mass_scale > 1 && inertia_number > kMaxScaledInertiaNumber)
+  const double guard = protocol_spec(s.kind).quasi_static_inertia_number;
+  if (s.numerics.mass_scale > 1 && inertia_number > guard)
     throw InputError(where, "numerics.inertia_strain_rate", value,
                      fmt::format("gives the skeleton the inertia of a test at {} 1/s: inertia "
                                  "number eps_dot H E / (c_P sigma_c) = {:.3g}, beyond the {} "
-                                 "measured quasi-static",
-                                 rate, inertia_number, kMaxScaledInertiaNumber),
-                     fmt::format("an inertia rate up to {:.3g} 1/s for this sample",
-                                 s.numerics.inertia_strain_rate_1_s * kMaxScaledInertiaNumber /
-                                     inertia_number));
+                                 "measured quasi-static in a {} scene",
+                                 rate, inertia_number, guard, s.kind),
+                     fmt::format("an inertia rate up to {:.4g} 1/s for this sample",
+                                 s.numerics.inertia_strain_rate_1_s * guard / inertia_number));
 }
 
 // The drained-limit shortcut compares filtration with the loading time of a rate-driven test.

@@ -119,10 +119,6 @@ double p_wave_speed(const Material& m, Plane plane);
 // times s = (r / eps_dot)^2 when the nominal rate eps_dot is below r, else 1. A run at eps_dot with
 // mass x s is the run at r in time stretched by sqrt(s) for the skeleton, with the fluid in real time.
 double mass_scale(double inertia_strain_rate_1_s, double strain_rate_1_s);
-// Largest inertia number eps_dot_eff H E / (c_P sigma_c) a mass-scaled run may take: 0.045, the
-// Fig. 1 sample at 25 1/s (0.041) plus 10% (docs/model.md "Mass scaling": the peak at 50 1/s,
-// 0.082, is 0.7% above the 25 1/s one, 25 against 12.5 1/s 0.15%).
-inline constexpr double kMaxScaledInertiaNumber = 0.045;
 // The largest stable numerics.dt_safety for a pair damping ratio zeta (0: undamped or local).
 double stable_dt_safety(double zeta);
 

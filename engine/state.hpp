@@ -25,6 +25,7 @@ struct FiltrationLanes {
   std::vector<Lanes2> density_pressure;  // {m / V_pore (kg/m³), P (Pa)} at the sub-step's start
   std::vector<Lanes2> mass_moved;        // {fluid mass (kg), mass moved in this sub-step (kg)}
   std::vector<Lanes2> volume_storage;    // {V_pore (m³), storage dm/dP (kg/Pa)} of the step
+  std::vector<std::uint64_t> pair_ij;    // i | j << 32 of each pair (fixed at set-up)
 };
 
 struct Elements {

@@ -21,6 +21,12 @@ constexpr double kBandBroken = 0.9;       // broken fraction of a row gap's pair
 constexpr double kInterfaceHardening = 2e9;  // h of the layer (docs/model.md: its uniaxial diagram)
 constexpr const char* kKind = "shear";
 constexpr const char* kStrain = "shear_strain";  // the reading's names
+// The mass-scaling guard: the sample of Figs. 4-7 (L = 10 mm, c_P = 2901 m/s) at 50 1/s has
+// 0.0369. Measured on the shear front's rate ladder 12.5-200 1/s at 96 row spacings (docs/model.md
+// "Shear: the quasi-static limit"): up to 50 1/s tau_c and the first failure at k = 0 and at
+// A' = 2 MPa stay within 0.5% of their 12.5 1/s values at h = 2 and 0.3 GPa; 100 1/s (0.074)
+// moves tau_c by 0.68-0.85% at h = 2 GPa.
+constexpr double kQuasiStaticInertiaNumber = 0.037;
 constexpr const char* kStress = "shear_stress_Pa";
 constexpr const char* kStage1Failure = "stage1_failure";
 }  // namespace
@@ -38,6 +44,7 @@ ProtocolSpec ShearProtocol::spec() {
           &resolve_sample,
           &solid_defaults,
           "biot",
+          kQuasiStaticInertiaNumber,
           &resolve,
           &derived_layout,
           nullptr,  // the rectangle, periodic in x

@@ -17,6 +17,10 @@ namespace hca {
 namespace {
 constexpr const char* kKind = "uniaxial";
 constexpr const char* kStrain = "axial_strain";  // the reading's names
+// The mass-scaling guard: the Fig. 1 sample (W = 10 mm, H = 20 mm) at 25 1/s has 0.041; 10% above
+// it (docs/model.md "Mass scaling": the peak at 50 1/s, 0.082, is 0.7% above the 25 1/s one, 25
+// against 12.5 1/s 0.15%; the first failure is quasi-static up to 100 1/s).
+constexpr double kQuasiStaticInertiaNumber = 0.045;
 constexpr const char* kStress = "axial_stress_Pa";
 }
 
@@ -32,6 +36,7 @@ ProtocolSpec UniaxialProtocol::spec() {
           &resolve_sample,
           &solid_defaults,
           "stress",
+          kQuasiStaticInertiaNumber,
           &resolve,
           [](const nlohmann::json&) { return nlohmann::json::object(); },
           nullptr,  // the rectangle

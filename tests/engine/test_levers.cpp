@@ -124,3 +124,54 @@ TEST(Levers, MassScalingRefusesADynamicInertia) {
   }
   EXPECT_NO_THROW(wet({"loading.strain_rate=5", "numerics.inertia_strain_rate=25"}));
 }
+
+// Mass scaling in the shear scene, at its own guard (inertia number 0.037: the sample of Figs. 4-7
+// at 50 1/s, the largest rate the shear front measured quasi-static; docs/model.md). A run at
+// 12.5 1/s with the inertia of 50 1/s, at the same A' = eta eps_dot L^2/(4k) = 200 MPa, is the
+// 50 1/s run in stretched time (to rounding) and agrees with the physical 12.5 1/s run within the
+// rate difference the front measured; an inertia rate just past the guard is refused.
+TEST(Levers, ShearMassScalingAtItsGuard) {
+  auto shear = [](double rate, double inertia_rate) {
+    const double k = 1e-3 * rate * 0.01 * 0.01 / (4 * 2e8);  // A' = 200 MPa
+    ParamSet p;
+    p.file = "<test>";
+    for (const auto& s : {std::string("scene.kind=shear"), std::string("sample.height=0.01"),
+                          std::string("sample.element_size=0.00024"), std::string("fluid.viscosity=1e-3"),
+                          set("solid.permeability", k), set("loading.strain_rate", rate),
+                          set("numerics.inertia_strain_rate", inertia_rate)})
+      apply_override(p, s, "<test>");
+    return resolve_scene(p);
+  };
+  // the guard: 50 1/s (0.0369) is accepted, 51 1/s (0.0377) is refused with the kind's number
+  EXPECT_NO_THROW(shear(12.5, 50));
+  try {
+    shear(12.5, 51);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("numerics.inertia_strain_rate"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.037 measured quasi-static in a shear scene"), std::string::npos) << m;
+    EXPECT_NE(m.find("up to 50.08 1/s"), std::string::npos) << m;
+  }
+  const auto fast = run_scene(shear(50, 0));
+  const Scene scaled_scene = shear(12.5, 50);
+  EXPECT_DOUBLE_EQ(scaled_scene.numerics.mass_scale, 16.0);
+  const auto scaled = run_scene(scaled_scene);
+  const auto physical = run_scene(shear(12.5, 0));
+  auto rel = [&](const RunResult& x, const RunResult& y, const char* key) {
+    return outcome(x, key) / outcome(y, key) - 1;
+  };
+  std::printf("shear, scaled 12.5 1/s vs 50 1/s: tau_c %+.2e, first failure %+.2e\n",
+              rel(scaled, fast, "strength_Pa"), rel(scaled, fast, "first_failure_stress_Pa"));
+  std::printf("shear, scaled vs physical 12.5 1/s: tau_c %+.2e, first failure %+.2e\n",
+              rel(scaled, physical, "strength_Pa"), rel(scaled, physical, "first_failure_stress_Pa"));
+  EXPECT_LT(std::abs(rel(scaled, fast, "strength_Pa")), 1e-9);
+  EXPECT_LT(std::abs(rel(scaled, fast, "first_failure_stress_Pa")), 1e-9);
+  // Measured here (48 row spacings, 3 layer rows): tau_c +6.0e-3, first failure +9.8e-4. The
+  // front (96 spacings, A' = 200 MPa) has 50 against 12.5 1/s at tau_c +0.33%, first failure
+  // +0.11%. tau_c scatters by about 0.5% between rates where the layer decides where it breaks
+  // (the front at k = 0: 25 against 12.5 1/s, -0.505%), so its bound sits above that scatter at
+  // 0.75%; the first failure, which does not scatter, keeps 0.2%
+  EXPECT_LT(std::abs(rel(scaled, physical, "strength_Pa")), 7.5e-3);
+  EXPECT_LT(std::abs(rel(scaled, physical, "first_failure_stress_Pa")), 2e-3);
+}
