@@ -7,8 +7,8 @@ add_library(hca_engine STATIC
   protocol.cpp ${HCA_PROTOCOL_SOURCES})
 target_include_directories(hca_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hca_engine PRIVATE HCA_GIT_DESCRIBE="${HCA_GIT_DESCRIBE}")
-# Nothing reads errno after a square root: without it the stages' square roots vectorize (the
-# values are the same, sqrt is correctly rounded either way)
+# Nothing reads errno after a square root: without it a square root is one instruction, with no
+# check and library call behind it (the values are the same: sqrt is correctly rounded)
 target_compile_options(hca_engine PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 target_link_libraries(hca_engine PUBLIC fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP
                       Eigen3::Eigen PRIVATE hca_laws_common OpenSSL::Crypto)

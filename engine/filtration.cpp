@@ -300,13 +300,17 @@ double Simulation::filtration_time_s() const {
 
 double Simulation::filtration_time_ratio() const { return filtration_time_s_ / loading_time_s_; }
 
+// explicit stability bound of one element at fluid density rho (model.md 6.6, Gershgorin):
+// storage / (rho sum of conductances); none (1e300) for a reservoir or an element without flow
+double Simulation::element_dt_bound(std::size_t i, double rho) const {
+  if (e_.reservoir[i] || conductance_sum_[i] <= 0) return 1e300;
+  return e_.storage[i] / (rho * conductance_sum_[i]);
+}
+
 double Simulation::explicit_bound() const {
   double bound = 1e300;
-  for (std::size_t i = 0; i < e_.size(); ++i) {
-    if (e_.reservoir[i] || conductance_sum_[i] <= 0) continue;
-    const double rho = e_.fluid_mass[i] / e_.pore_volume[i];
-    bound = std::min(bound, e_.storage[i] / (rho * conductance_sum_[i]));
-  }
+  for (std::size_t i = 0; i < e_.size(); ++i)
+    bound = std::min(bound, element_dt_bound(i, e_.fluid_mass[i] / e_.pore_volume[i]));
   return bound;
 }
 
@@ -349,8 +353,7 @@ double Simulation::pack_filtration_lanes() {
     rho_p[i] = Lanes2{rho, e_.pore_pressure[i]};
     m_moved[i] = Lanes2{e_.fluid_mass[i], 0.0};
     v_s[i] = Lanes2{e_.pore_volume[i], e_.storage[i]};
-    if (e_.reservoir[i] || conductance_sum_[i] <= 0) continue;
-    bound = std::min(bound, e_.storage[i] / (rho * conductance_sum_[i]));
+    bound = std::min(bound, element_dt_bound(i, rho));
   }
   return bound;
 }

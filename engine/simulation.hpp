@@ -178,6 +178,7 @@ class Simulation {
   void setup_implicit();
   void filtration_implicit();
   void hold_reservoirs();
+  double element_dt_bound(std::size_t i, double rho) const;
   double explicit_bound() const;
   double pack_filtration_lanes();
   double pair_biot_pressure(std::uint32_t i, std::uint32_t j) const;

@@ -20,6 +20,11 @@ double outcome(const RunResult& r, const char* key) {
   return r.outcomes[key].is_number() ? r.outcomes[key].get<double>() : NAN;
 }
 
+// relative difference of an outcome of two runs, x / y - 1
+double rel(const RunResult& x, const RunResult& y, const char* key) {
+  return outcome(x, key) / outcome(y, key) - 1;
+}
+
 std::string set(const char* key, double v) {
   char b[96];
   std::snprintf(b, sizeof b, "%s=%.17g", key, v);
@@ -96,9 +101,6 @@ TEST(Levers, MassScalingIsTheFastRunInStretchedTime) {
   EXPECT_DOUBLE_EQ(scaled_scene.numerics.mass_scale, 25.0);
   const auto scaled = run_scene(scaled_scene);
   const auto physical = run_scene(wet({"loading.strain_rate=5", set("solid.permeability", k25 / 5)}));
-  auto rel = [&](const RunResult& x, const RunResult& y, const char* key) {
-    return outcome(x, key) / outcome(y, key) - 1;
-  };
   std::printf("scaled 5 1/s vs 25 1/s: strength %+.2e, first failure %+.2e, steps %lld vs %lld\n",
               rel(scaled, fast, "strength_Pa"), rel(scaled, fast, "first_failure_stress_Pa"),
               (long long)scaled.outcomes["steps"].get<std::int64_t>(),
@@ -158,9 +160,6 @@ TEST(Levers, ShearMassScalingAtItsGuard) {
   EXPECT_DOUBLE_EQ(scaled_scene.numerics.mass_scale, 16.0);
   const auto scaled = run_scene(scaled_scene);
   const auto physical = run_scene(shear(12.5, 0));
-  auto rel = [&](const RunResult& x, const RunResult& y, const char* key) {
-    return outcome(x, key) / outcome(y, key) - 1;
-  };
   std::printf("shear, scaled 12.5 1/s vs 50 1/s: tau_c %+.2e, first failure %+.2e\n",
               rel(scaled, fast, "strength_Pa"), rel(scaled, fast, "first_failure_stress_Pa"));
   std::printf("shear, scaled vs physical 12.5 1/s: tau_c %+.2e, first failure %+.2e\n",
