@@ -39,6 +39,8 @@ struct OptimizerResult {
   Evaluation best, start;
   std::size_t evaluations = 0;        // parameter vectors evaluated
   std::string stop_reason;
+  // Every planned start ended on a tolerance (not on the run budget or NLopt's evaluation limit).
+  bool converged = false;
   std::vector<nlohmann::json> starts;  // per start: origin, start theta, best theta, chi2
 };
 

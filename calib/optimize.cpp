@@ -120,12 +120,18 @@ void bobyqa(const Calibration& cal, Evaluator& ev, OptimizerResult& res, std::st
     std::string why;
     bool budget = false;
     try {
-      why = nlopt_reason(o.optimize(u, f));
+      const nlopt::result r = o.optimize(u, f);
+      why = nlopt_reason(r);
+      // a tolerance or a stop value ends a start as converged; an evaluation limit does not
+      const bool tol = r == nlopt::XTOL_REACHED || r == nlopt::FTOL_REACHED || r == nlopt::SUCCESS ||
+                       r == nlopt::STOPVAL_REACHED;
+      res.converged = (s == 0 || res.converged) && tol;
     } catch (const nlopt::forced_stop&) {
       why = "run budget reached";
       budget = true;
     } catch (const std::exception& e) {
       why = std::string("NLopt stopped: ") + e.what();
+      res.converged = false;
     }
     nlohmann::json js = {{"origin", s == 0 ? "start" : "random"},
                          {"start", theta_of(cal, starts[s])},
@@ -133,7 +139,10 @@ void bobyqa(const Calibration& cal, Evaluator& ev, OptimizerResult& res, std::st
     if (!local.u.empty()) js.update({{"best", local.theta}, {"chi2", local.chi2}});
     res.starts.push_back(js);
     stop = why;
-    if (budget) break;
+    if (budget) {  // the remaining starts never ran
+      res.converged = false;
+      break;
+    }
   }
 }
 
@@ -245,6 +254,8 @@ void surrogate(const Calibration& cal, Evaluator& ev, OptimizerResult& res, std:
   } catch (const BudgetReached&) {
     stop = "run budget reached";
   }
+  res.converged = stop.rfind("converged", 0) == 0;
+  if (stop.empty()) stop = "the iteration limit (1000 trust-region steps)";
   res.starts.push_back({{"origin", "start"}, {"start", theta_of(cal, u0)}, {"stop", stop}});
   if (!S.empty()) res.starts.back().update({{"best", ev.best->theta}, {"chi2", ev.best->chi2}});
 }

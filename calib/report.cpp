@@ -21,6 +21,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Above this reduced chi2 a weighted fit is flagged: the model misses the data by more than their
+// sigma (about 1 is a fit within the noise; 3 is well beyond the chi2 spread of a few dozen rows).
+constexpr double kMaxReducedChi2 = 3;
+
 nlohmann::json finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // Quality figures with the definitions of fit/ (fit/solver.cpp): weighted R^2 about the weighted
@@ -99,16 +103,24 @@ nlohmann::json report_json(const Calibration& cal, const std::string& method, co
   const Evaluation& b = opt.best;
   std::vector<std::string> warnings = unc.warnings;
   nlohmann::json params = nlohmann::json::array();
+  std::vector<std::string> at_bounds;
   for (std::size_t j = 0; j < cal.params.size(); ++j) {
     const auto& p = cal.params[j];
     const double span = p.hi - p.lo;
     const bool at_bound = std::abs(b.theta[j] - p.lo) < 1e-6 * span || std::abs(p.hi - b.theta[j]) < 1e-6 * span;
-    if (at_bound) warnings.push_back(p.key + " ended at a bound: widen its bounds, or the data push it there");
+    if (at_bound) {
+      warnings.push_back(p.key + " ended at a bound: not identified (no standard error); widen its bounds, or the "
+                                 "data push it there");
+      at_bounds.push_back(p.key);
+    }
+    // a value at a bound is the bound, not an estimate: it has no standard error
+    const double se = at_bound ? NAN : unc.stderr_[j];
     params.push_back({{"key", p.key},
                       {"unit", p.unit},
                       {"value", b.theta[j]},
-                      {"stderr", finite(unc.stderr_[j])},
-                      {"relative_stderr", finite(unc.stderr_[j] / std::abs(b.theta[j]))},
+                      {"stderr", finite(se)},
+                      {"relative_stderr", finite(se / std::abs(b.theta[j]))},
+                      {"identified", !at_bound},
                       {"start", p.start},
                       {"bounds", {p.lo, p.hi}},
                       {"scale", p.log ? "log" : "linear"},
@@ -143,7 +155,25 @@ nlohmann::json report_json(const Calibration& cal, const std::string& method, co
   }
   const nlohmann::json logistic = logistic_through(cal, b, warnings);
   if (b.failed) warnings.push_back(fmt::format("{} data rows have no outcome at the optimum (failed runs)", b.failed));
+  const nlohmann::json q = quality(cal, b, unc.scaled);
+  if (cal.weighted() && q["reduced_chi2"].is_number() && q["reduced_chi2"].get<double>() > kMaxReducedChi2)
+    warnings.push_back(fmt::format("the model does not fit the data within its sigma (reduced chi2 {:.3g} > {:g})",
+                                   q["reduced_chi2"].get<double>(), kMaxReducedChi2));
+  // The verdict: an answer only when the optimizer converged and no parameter sits at a bound.
+  std::string reason;
+  if (!opt.converged) {
+    reason = fmt::format("not converged: {} before the tolerance was met", opt.stop_reason);
+  } else if (!at_bounds.empty()) {
+    std::string keys;
+    for (const auto& k : at_bounds) keys += (keys.empty() ? "" : ", ") + k;
+    reason = fmt::format("the optimizer stopped on its tolerance ({}), but {} ended at a bound: not identified",
+                         opt.stop_reason, keys);
+  } else {
+    reason = opt.stop_reason;
+  }
   return {{"calibration", cal.file},
+          {"converged", opt.converged && at_bounds.empty()},
+          {"reason", reason},
           {"name", cal.name},
           {"base", cal.study.base_file},
           {"data", cal.data_file},
@@ -158,7 +188,7 @@ nlohmann::json report_json(const Calibration& cal, const std::string& method, co
            {{"kind", "central differences at the optimum (one-sided steps are clipped to the bounds)"},
             {"relative_step", cal.jacobian_step},
             {"d_model_d_theta", jac}}},
-          {"quality", quality(cal, b, unc.scaled)},
+          {"quality", q},
           {"quality_at_start", quality(cal, opt.start, unc.scaled)},
           {"optimizer",
            {{"method", method},
@@ -189,12 +219,17 @@ std::string report_table(const nlohmann::json& r) {
   std::string s = fmt::format("calibration {} ({}): {} rows of {}, method {}\n", r["name"].get<std::string>(),
                               r["calibration"].get<std::string>(), r["quality"]["n_points"].get<std::size_t>(),
                               r["outcome"].get<std::string>(), r["method"].get<std::string>());
+  s += fmt::format("  verdict: {} ({})\n", r["converged"].get<bool>() ? "converged" : "NOT converged",
+                   r["reason"].get<std::string>());
   s += fmt::format("  {:<32} {:>14} {:>12} {:>9} {:>14}\n", "parameter", "value", "stderr", "rel", "start");
-  for (const auto& p : r["parameters"])
-    s += fmt::format("  {:<32} {:>14.6g} {:>12.4g} {:>8.3f}% {:>14.6g}  {}\n", p["key"].get<std::string>(),
-                     p["value"].get<double>(), p["stderr"].is_null() ? NAN : p["stderr"].get<double>(),
-                     p["relative_stderr"].is_null() ? NAN : 100 * p["relative_stderr"].get<double>(),
+  for (const auto& p : r["parameters"]) {
+    const std::string se = !p["identified"].get<bool>()
+                               ? fmt::format("{:>22}", "at bound, not identified")
+                               : fmt::format("{:>12.4g} {:>8.3f}%", p["stderr"].is_null() ? NAN : p["stderr"].get<double>(),
+                                             p["relative_stderr"].is_null() ? NAN : 100 * p["relative_stderr"].get<double>());
+    s += fmt::format("  {:<32} {:>14.6g} {} {:>14.6g}  {}\n", p["key"].get<std::string>(), p["value"].get<double>(), se,
                      p["start"].get<double>(), p["unit"].get<std::string>());
+  }
   if (r["parameters"].size() > 1) {
     s += "  correlation:";
     const auto& ps = r["parameters"];

@@ -94,11 +94,15 @@ def main(argv):
     ax.set_ylabel(f"{oname} ({ulabel})" if ulabel else oname)
     axr.set_ylabel("residual (σ)" if weighted else f"residual ({ulabel})")
     axr.set_xlabel(label_of(xkey) if xkey else "row")
-    title = [f"{r['name']}: {r['method']}, {r['runs']['distinct']} engine runs"]
+    title = [f"{r['name']}: {r['method']}, {r['runs']['distinct']} engine runs"
+             + ("" if r.get("converged", True) else ", NOT converged")]
     for q in r["parameters"]:
         se = q["stderr"]
         u = q["unit"] if q["unit"] not in ("-", "") else ""
-        if q["unit"] == "Pa":
+        if not q.get("identified", True):
+            v = f"{q['value'] * 1e-6:.4g} MPa" if q["unit"] == "Pa" else f"{q['value']:.4g} {u}".rstrip()
+            title.append(f"{q['key']} = {v} (at bound, not identified)")
+        elif q["unit"] == "Pa":
             title.append(f"{q['key']} = {q['value'] * 1e-6:.4g} ± {nan(se) * 1e-6:.2g} MPa")
         else:
             title.append(f"{q['key']} = {q['value']:.4g} ± {nan(se):.2g} {u}".rstrip())

@@ -44,6 +44,8 @@ expect(runs["distinct"] <= runs["budget"], "the run count stays within the budge
 expect(runs["executed_now"] == runs["distinct"] and runs["from_store"] == 0, "a fresh store: every run ran once")
 expect(r["quality"]["reduced_chi2"] < 3, f"reduced chi2 {r['quality']['reduced_chi2']:.3g} near 1 (1% noise, sigma 1%)")
 expect(r["logistic"] is not None, "eq. 13 fitted through the calibrated model")
+expect(r["converged"] is True, f"converged, with a reason ({r['reason']!r})")
+expect(all(q["identified"] for q in r["parameters"]), "every parameter identified (none at a bound)")
 # A second call: every run is in the store; the same answer, no engine run.
 p2 = hca("calibrate", cal, "--db", db, "--jobs", "2", "--no-plot", "--out", os.path.join(d, "again"), check=False)
 r2 = report(os.path.join(d, "again", "calibration.json"))
