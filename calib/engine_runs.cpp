@@ -35,12 +35,14 @@ EngineRuns::EngineRuns(const Calibration& cal, const std::string& db, int jobs, 
   }
   store_ = std::make_unique<sweep::Store>(db_, sweep::Store::Mode::write);
   load_stored();
-  session_ = store_->begin_session({{"command", "calibrate"},
-                                    {"calibration", cal_.file},
-                                    {"method", cal_.method},
-                                    {"jobs", jobs_},
-                                    {"host", sweep::host_name()},
-                                    {"provenance", provenance()}});
+  session_info_ = {{"command", "calibrate"},
+                   {"calibration", cal_.file},
+                   {"method", cal_.method},
+                   {"budget", cal_.budget},
+                   {"jobs", jobs_},
+                   {"host", sweep::host_name()},
+                   {"provenance", provenance()}};
+  session_ = store_->begin_session(session_info_);
 }
 
 EngineRuns::~EngineRuns() {
@@ -48,6 +50,15 @@ EngineRuns::~EngineRuns() {
     if (store_) store_->end_session(session_);
   } catch (...) {
   }
+}
+
+void EngineRuns::record_progress(std::size_t evaluations, double last_chi2, double best_chi2) {
+  nlohmann::json info = session_info_;
+  info["progress"] = {{"distinct_runs", counts_.distinct},
+                      {"evaluations", evaluations},
+                      {"last_chi2", last_chi2},
+                      {"best_chi2", best_chi2}};
+  store_->update_session(session_, info);
 }
 
 sweep::Level EngineRuns::level_of(const std::vector<double>& theta, const DataRow& row) const {
@@ -92,6 +103,7 @@ std::size_t EngineRuns::add_points(const std::vector<sweep::Level>& levels) {
   for (const auto& p : design_.points) list.push_back({p.run_id, p.values});
   design_.hash = sha256_hex(nlohmann::json{{"columns", design_.columns}, {"points", list}, {"model", kModelVersion}}.dump());
   store_->write_design(study_, design_);
+  store_->rebuild_view();  // readers (runs, export, report, status) work from the first point on
   return first;
 }
 
@@ -201,6 +213,11 @@ void EngineRuns::run_missing(const std::vector<std::string>& run_ids) {
       }
     }
     failed += sweep::is_finished(r.status) ? 0 : 1;
+    // new outcome names appear as columns of the view as soon as they are stored (as in a sweep)
+    if (sweep::is_finished(r.status) && r.outcomes.size() != outcome_names_) {
+      store_->rebuild_view();
+      outcome_names_ = r.outcomes.size();
+    }
     results_[r.task.run_id] = std::move(s);
     ++counts_.executed;
   }

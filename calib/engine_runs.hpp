@@ -44,6 +44,9 @@ class EngineRuns {
   // How many distinct runs these vectors would add (0 when all were asked before).
   std::size_t new_runs(const std::vector<std::vector<double>>& thetas);
   const RunCounts& counts() const { return counts_; }
+  // The calibration's progress, recorded in its store session after each batch (`hca status
+  // CALIB.toml` shows it, during a calibration and after a kill).
+  void record_progress(std::size_t evaluations, double last_chi2, double best_chi2);
   const std::string& db() const { return db_; }
 
  private:
@@ -69,7 +72,9 @@ class EngineRuns {
   std::map<std::string, bool> asked_;            // run ids asked by this calibration
   std::unique_ptr<sweep::Store> store_;
   int session_ = 0;
+  nlohmann::json session_info_;
   RunCounts counts_;
+  std::size_t outcome_names_ = 0;  // outcome names of the view last built
 };
 
 }  // namespace hca::calib

@@ -53,6 +53,7 @@ class Evaluator {
                                  theta_text(cal_, ev.back().theta),
                                  ev.back().failed ? fmt::format(" ({} runs failed)", ev.back().failed) : "");
     }
+    if (!ev.empty()) runs_.record_progress(evaluations, ev.back().chi2, best->chi2);
     return ev;
   }
   Evaluation one(const std::vector<double>& u) { return (*this)({u}).front(); }

@@ -14,6 +14,7 @@
 #include "fit/error.hpp"
 #include "fit/plot.hpp"
 #include "fit/report.hpp"
+#include "sweep/interrupt.hpp"
 
 namespace hca::calib {
 
@@ -87,12 +88,6 @@ nlohmann::json logistic_through(const Calibration& cal, const Evaluation& best, 
     warnings.push_back(std::string("eq. 13 could not be fitted through the model: ") + e.what());
     return nullptr;
   }
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 }  // namespace
@@ -271,6 +266,11 @@ int run_calibrate(const CalibrateOptions& o) {
                      fmt::format("the budget does not cover one evaluation ({} runs) and the Jacobian ({} runs)",
                                  cal.rows.size(), jac),
                      fmt::format("budget >= {} (several times that for the optimizer)", jac + cal.rows.size()));
+  std::string resume = "hca calibrate " + sweep::shell_word(o.file) + " --db " + sweep::shell_word(db);
+  if (!o.method.empty()) resume += " --method " + sweep::shell_word(o.method);
+  if (!o.out_dir.empty()) resume += " --out " + sweep::shell_word(o.out_dir);
+  if (o.jobs > 1) resume += " --jobs " + std::to_string(o.jobs);
+  const sweep::InterruptMessage interrupt("hca calibrate", db, resume);
   EngineRuns runs(cal, db, o.jobs, o.quiet);
   if (!o.quiet)
     std::cerr << fmt::format("hca calibrate: {}: {} parameters, {} data rows, method {}, budget {} runs ({} kept for "
@@ -302,7 +302,7 @@ int run_calibrate(const CalibrateOptions& o) {
     }
     if (!python.empty()) {
       const std::string cmd =
-          fmt::format("{} {} {} {}", python, shell_quote(script), shell_quote(json.string()), shell_quote(png.string()));
+          fmt::format("{} {} {} {}", python, sweep::shell_word(script), sweep::shell_word(json.string()), sweep::shell_word(png.string()));
       if (std::system(cmd.c_str()) != 0) throw std::runtime_error("the figure script failed: " + cmd);
       std::cout << "  figure: " << png.string() << "\n";
     }

@@ -16,6 +16,7 @@ add_library(hca_sweep STATIC
   executor.cpp
   mpi_farm.cpp
   runner.cpp
+  interrupt.cpp
   inspect.cpp
   sweep_cli.cpp
 )

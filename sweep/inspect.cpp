@@ -27,17 +27,27 @@ namespace hca::sweep {
 
 namespace fs = std::filesystem;
 
-std::string study_name_of(const std::string& file) {
+namespace {
+
+toml::table parse_toml(const std::string& file) {
   if (!fs::exists(file)) throw InputError(SourceLoc{file, 0, 0}, "", "", "study file not found", "a readable TOML file");
-  toml::table root;
   try {
-    root = toml::parse_file(file);
+    return toml::parse_file(file);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     throw InputError(SourceLoc{file, int(b.line), int(b.column)}, "", "",
                      "TOML syntax error: " + std::string(e.description()), "valid TOML (see docs/sweep.md)");
   }
+}
+
+}  // namespace
+
+bool is_calibration_file(const std::string& file) { return parse_toml(file).contains("calibrate"); }
+
+std::string study_name_of(const std::string& file) {
+  const toml::table root = parse_toml(file);
   if (auto name = root["study"]["name"].value<std::string>()) return *name;
+  if (auto name = root["calibrate"]["name"].value<std::string>()) return *name;  // a calibration file
   return fs::path(file).stem().string();
 }
 

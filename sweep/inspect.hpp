@@ -7,9 +7,12 @@
 
 namespace hca::sweep {
 
-// [study] name of a study file, else its stem: read from the file's TOML alone (the base scene and
-// the factors are not read). Throws InputError for a missing file or a TOML syntax error.
+// [study] name of a study file ([calibrate] name of a calibration file), else its stem: read from
+// the file's TOML alone (the base scene and the factors are not read). Throws InputError for a
+// missing file or a TOML syntax error.
 std::string study_name_of(const std::string& study_file);
+// True for a calibration file (a [calibrate] table, docs/calibrate.md); same errors.
+bool is_calibration_file(const std::string& file);
 
 // The store named by `source` (a STUDY.toml: results/<name>/study.sqlite; else the database
 // itself), or `db` when given. Throws InputError when neither is given.

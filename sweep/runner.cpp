@@ -4,10 +4,7 @@
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-
 #include <cctype>
-#include <csignal>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
@@ -19,6 +16,7 @@
 #include "sweep/design.hpp"
 #include "sweep/executor.hpp"
 #include "sweep/inspect.hpp"
+#include "sweep/interrupt.hpp"
 #include "sweep/mpi_farm.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/store.hpp"
@@ -145,50 +143,6 @@ void check_design(const std::string& db, const Study& st, const Design& d, bool 
     log->note("hca sweep: the study file's text changed but its design did not; continuing");
 }
 
-// SIGINT / SIGTERM during a sweep: the finished runs are in the store already (each is committed
-// as it ends) and runs in flight are redone by the next sweep, exactly as after a SIGKILL; the
-// handler says so and how to resume, then exits 130 / 143. The messages are made before the
-// handler is installed (a handler may only write(2) and _exit(2)).
-std::string g_interrupt_msg[2];
-
-extern "C" void on_interrupt(int sig) {
-  const std::string& m = g_interrupt_msg[sig == SIGINT ? 0 : 1];
-  [[maybe_unused]] const auto n = ::write(2, m.data(), m.size());
-  ::_exit(128 + sig);
-}
-
-std::string shell_word(const std::string& w) {
-  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@") ==
-                        std::string::npos)
-    return w;
-  std::string q = "'";
-  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct InterruptMessage {
-  InterruptMessage(const SweepOptions& o, const std::string& db, const std::optional<Shard>& shard) {
-    std::string cmd = "hca sweep " + shell_word(o.study_file) + " --db " + shell_word(db);
-    if (o.shard) cmd += fmt::format(" --shard {}/{}", shard->index, shard->count);
-    if (o.rerun_failed) cmd += " --rerun-failed";
-    for (int k = 0; k < 2; ++k)
-      g_interrupt_msg[k] = fmt::format(
-          "\nhca sweep: interrupted ({}): the finished runs are stored in {}; runs in flight are redone on "
-          "resume. Resume with:\n  {}\n",
-          k == 0 ? "SIGINT" : "SIGTERM", db, cmd);
-    struct sigaction sa {};
-    sa.sa_handler = on_interrupt;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~InterruptMessage() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-  struct sigaction old_int {}, old_term {};
-};
-
 }  // namespace
 
 int run_sweep(const SweepOptions& o) {
@@ -278,7 +232,12 @@ int run_sweep(const SweepOptions& o) {
   check_design(db, st, d, o.force, &progress);
   Store store(db, Store::Mode::write);
   std::optional<InterruptMessage> interrupt;
-  if (!mpi.active) interrupt.emplace(o, db, shard);
+  if (!mpi.active) {
+    std::string cmd = "hca sweep " + shell_word(o.study_file) + " --db " + shell_word(db);
+    if (o.shard) cmd += fmt::format(" --shard {}/{}", shard->index, shard->count);
+    if (o.rerun_failed) cmd += " --rerun-failed";
+    interrupt.emplace("hca sweep", db, cmd);
+  }
   store.write_design(st, d);
   auto statuses = store.run_statuses();
   std::deque<Task> todo;
@@ -391,10 +350,48 @@ int show_stored_status(const std::string& study_file, const std::string& db, con
   return 0;
 }
 
+// A calibration file's status (its store is a study store, calib/): the runs by status and the
+// latest calibrate session's progress, which `hca calibrate` records after each batch.
+int show_calibration_status(const std::string& file, const std::string& db) {
+  const std::string name = study_name_of(file);
+  std::cout << fmt::format("calibration {} ({})\n", name, file);
+  if (!fs::exists(db))
+    throw InputError(SourceLoc{db, 0, 0}, "", "", "no such results store: the calibration has not started",
+                     fmt::format("run `hca calibrate {}` first, or give the right store with --db PATH", file));
+  Store s(db, Store::Mode::read);
+  std::map<std::string, std::size_t> count;
+  for (const auto& [id, status] : s.run_statuses()) ++count[status];
+  std::cout << fmt::format("database {}:\n", db);
+  for (const auto& [k, n] : count) std::cout << fmt::format("  {:<16} {}\n", k, n);
+  Stmt q(s.db(), "SELECT started_at, finished_at, info FROM sessions ORDER BY id DESC");
+  while (q.step()) {
+    const nlohmann::json info = nlohmann::json::parse(q.text(2), nullptr, false);
+    if (!info.is_object() || info.value("command", "") != "calibrate") continue;
+    const std::string finished = q.text(1);
+    std::cout << fmt::format("last calibration session: started {}, {}; method {}, budget {} distinct runs\n",
+                             q.text(0), finished.empty() ? "not finished (running, or interrupted)" : "finished " + finished,
+                             info.value("method", "?"), info.contains("budget") ? info["budget"].dump() : "?");
+    if (info.contains("progress")) {
+      const auto& p = info["progress"];
+      std::cout << fmt::format("  {} asked, {}; last chi2 {:.6g}, best chi2 {:.6g}\n",
+                               count_of(p.value("distinct_runs", std::size_t(0)), "distinct run"),
+                               count_of(p.value("evaluations", std::size_t(0)), "evaluation"),
+                               p.value("last_chi2", NAN), p.value("best_chi2", NAN));
+    } else {
+      std::cout << "  no evaluation finished in that session yet\n";
+    }
+    return 0;
+  }
+  std::cout << "no calibration session in this store\n";
+  return 0;
+}
+
 }  // namespace
 
 int show_status(const std::string& study_file, const std::string& db_opt) {
   const std::optional<Shard> shard = shard_from_env();
+  if (is_calibration_file(study_file))
+    return show_calibration_status(study_file, db_opt.empty() ? default_db(study_name_of(study_file), std::nullopt) : db_opt);
   std::optional<Study> parsed;
   std::optional<Design> design;
   std::string why;

@@ -390,6 +390,14 @@ int Store::begin_session(const nlohmann::json& info) {
   return id;
 }
 
+void Store::update_session(int session, const nlohmann::json& info) {
+  transaction([&] {
+    Stmt s(db_, "UPDATE sessions SET info = ?1 WHERE id = ?2");
+    s.bind(1, info.dump()).bind(2, std::int64_t(session));
+    s.run();
+  });
+}
+
 void Store::end_session(int session) {
   transaction([&] {
     Stmt s(db_, "UPDATE sessions SET finished_at = ?1 WHERE id = ?2");

@@ -87,6 +87,9 @@ class Store {
   std::map<std::string, std::string> run_statuses();  // run_id -> status
   int begin_session(const nlohmann::json& info);
   void end_session(int session);
+  // Replaces a session's info (a command that reports its progress while it runs: `hca status`
+  // reads the latest).
+  void update_session(int session, const nlohmann::json& info);
   void mark_running(const std::vector<std::string>& run_ids, int session);
   void record(const TaskResult& r, int session, bool store_series);
   // (Re)creates the `results` view from the study's columns and the outcome names present.

@@ -60,8 +60,8 @@ void add_cli(CLI::App& app) {
   {
     auto study = std::make_shared<std::string>();
     auto db = std::make_shared<std::string>();
-    auto* c = app.add_subcommand("status", "progress of a study: runs by status, design changed or not");
-    c->add_option("study", *study, "study file (TOML)")->required();
+    auto* c = app.add_subcommand("status", "progress of a study (runs by status, design changed or not) or of a calibration (runs, budget, last chi2)");
+    c->add_option("study", *study, "study or calibration file (TOML)")->required();
     c->add_option("--db", *db, "database (default results/<study>/study.sqlite)");
     c->callback([study, db] { show_status(*study, *db); });
   }
