@@ -16,14 +16,47 @@ namespace hca::calib {
 
 namespace fs = std::filesystem;
 
-EngineRuns::EngineRuns(const Calibration& cal, const std::string& db, int jobs, bool quiet)
-    : cal_(cal), db_(db), jobs_(std::max(1, jobs)), quiet_(quiet), study_(cal.study) {
+sweep::Study calibration_study(const Calibration& cal) {
+  sweep::Study st = cal.study;
   sweep::Factor f;
   f.kind = "points";
-  for (const auto& p : cal_.params) f.keys.push_back(p.key);
-  for (const auto& k : cal_.conditions) f.keys.push_back(k);
-  f.where = SourceLoc{cal_.file, 0, 0};
-  study_.factors = {f};
+  for (const auto& p : cal.params) f.keys.push_back(p.key);
+  for (const auto& k : cal.conditions) f.keys.push_back(k);
+  f.where = SourceLoc{cal.file, 0, 0};
+  st.factors = {f};
+  return st;
+}
+
+sweep::Level level_from_values(const sweep::Study& st, const nlohmann::json& values, const SourceLoc& where) {
+  std::set<std::string> derived;
+  for (const auto& d : st.derived) derived.insert(d.key);
+  sweep::Level l;
+  for (const auto& [k, v] : values.items()) {
+    if (derived.count(k)) continue;
+    const ParamSpec* spec = st.is_variable(k) ? nullptr : find_param_spec(k);
+    if (!st.is_variable(k) && !spec)
+      throw InputError(where, k, v.dump(), "the store holds points with a key this calibration does not know",
+                       "give another --db, or delete the store to start afresh");
+    ParamValue x = v.is_number_integer() && spec && spec->type == ParamType::integer ? ParamValue(v.get<std::int64_t>())
+                   : v.is_number()                                                   ? ParamValue(v.get<double>())
+                   : v.is_boolean()                                                  ? ParamValue(v.get<bool>())
+                                                                                     : ParamValue(v.get<std::string>());
+    l.push_back({k, x, where});
+  }
+  return l;
+}
+
+std::optional<sweep::Point> point_of_values(const sweep::Study& st, std::size_t index, const nlohmann::json& values) {
+  sweep::Study one = st;
+  one.factors[0].levels = {level_from_values(st, values, SourceLoc{st.file, 0, 0})};
+  sweep::Design d = sweep::expand(one);
+  if (d.points.size() != 1) return std::nullopt;
+  d.points[0].index = index;
+  return std::move(d.points[0]);
+}
+
+EngineRuns::EngineRuns(const Calibration& cal, const std::string& db, int jobs, bool quiet, sweep::Executor* farm)
+    : cal_(cal), db_(db), jobs_(std::max(1, jobs)), quiet_(quiet), study_(calibration_study(cal)), farm_(farm) {
   design_.columns = study_.columns();
   if (fs::exists(db_)) {
     sweep::Store r(db_, sweep::Store::Mode::read);
@@ -110,29 +143,11 @@ std::size_t EngineRuns::add_points(const std::vector<sweep::Level>& levels) {
 void EngineRuns::load_stored() {
   std::vector<sweep::Level> levels;
   std::vector<std::string> ids;
-  std::set<std::string> derived;
-  for (const auto& d : study_.derived) derived.insert(d.key);
   {
     sweep::Stmt q(store_->db(), "SELECT idx, run_id, params FROM points ORDER BY idx");
     while (q.step()) {
       ids.push_back(q.text(1));
-      sweep::Level l;
-      const nlohmann::json values = nlohmann::json::parse(q.text(2));
-      for (const auto& [k, v] : values.items()) {
-        if (derived.count(k)) continue;
-        const ParamSpec* spec = study_.is_variable(k) ? nullptr : find_param_spec(k);
-        if (!study_.is_variable(k) && !spec)
-          throw InputError(SourceLoc{db_, 0, 0}, k, v.dump(),
-                           "the store holds points with a key this calibration does not know",
-                           "give another --db, or delete the store to start afresh");
-        ParamValue x = v.is_number_integer() && spec && spec->type == ParamType::integer
-                           ? ParamValue(v.get<std::int64_t>())
-                           : v.is_number() ? ParamValue(v.get<double>())
-                           : v.is_boolean() ? ParamValue(v.get<bool>())
-                                            : ParamValue(v.get<std::string>());
-        l.push_back({k, x, SourceLoc{db_, 0, 0}});
-      }
-      levels.push_back(std::move(l));
+      levels.push_back(level_from_values(study_, nlohmann::json::parse(q.text(2)), SourceLoc{db_, 0, 0}));
     }
   }
   if (levels.empty()) return;
@@ -191,14 +206,18 @@ void EngineRuns::run_missing(const std::vector<std::string>& run_ids) {
   std::map<std::string, std::size_t> first;
   for (std::size_t p : design_.run_points) first[design_.points[p].run_id] = p;
   const fs::path dir = fs::path(db_).parent_path().empty() ? fs::path(".") : fs::path(db_).parent_path();
-  auto pool = sweep::make_thread_pool(study_, design_, dir, std::min<int>(jobs_, int(run_ids.size())));
+  // the MPI farm's workers cannot know this growing design: each task carries its point's values
+  std::unique_ptr<sweep::Executor> local;
+  if (!farm_) local = sweep::make_thread_pool(study_, design_, dir, std::min<int>(jobs_, int(run_ids.size())));
+  sweep::Executor* pool = farm_ ? farm_ : local.get();
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t next = 0, in_flight = 0, failed = 0;
   while (next < run_ids.size() || in_flight > 0) {
     while (next < run_ids.size() && in_flight < pool->capacity()) {
       const std::string& id = run_ids[next++];
       store_->mark_running({id}, session_);
-      pool->submit(sweep::Task{first.at(id), id, 1});
+      const std::size_t p = first.at(id);
+      pool->submit(sweep::Task{p, id, 1, farm_ ? design_.points[p].values : nlohmann::json()});
       ++in_flight;
     }
     sweep::TaskResult r = pool->wait();

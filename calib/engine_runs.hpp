@@ -7,11 +7,13 @@
 // the thread pool together (--jobs).
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "calib/calibration.hpp"
 #include "sweep/design.hpp"
+#include "sweep/executor.hpp"
 #include "sweep/store.hpp"
 
 namespace hca::calib {
@@ -32,9 +34,19 @@ struct RunCounts {
   std::size_t failed = 0;     // distinct runs that failed or gave no outcome
 };
 
+// The study a calibration runs as: its base with one factor of kind "points" over the calibrated
+// keys and the condition columns (docs/calibrate.md, "The store").
+sweep::Study calibration_study(const Calibration& cal);
+// The factor level of a point's stored values (derived keys left out); InputError at `where` for a
+// key the calibration does not know.
+sweep::Level level_from_values(const sweep::Study& st, const nlohmann::json& values, const SourceLoc& where);
+// The point `index` of a calibration study at those values (what an MPI worker runs).
+std::optional<sweep::Point> point_of_values(const sweep::Study& st, std::size_t index, const nlohmann::json& values);
+
 class EngineRuns {
  public:
-  EngineRuns(const Calibration& cal, const std::string& db, int jobs, bool quiet);
+  // farm: the MPI task farm of rank 0 (null: the local thread pool of `jobs` threads)
+  EngineRuns(const Calibration& cal, const std::string& db, int jobs, bool quiet, sweep::Executor* farm = nullptr);
   ~EngineRuns();
   EngineRuns(const EngineRuns&) = delete;
   EngineRuns& operator=(const EngineRuns&) = delete;
@@ -71,6 +83,7 @@ class EngineRuns {
   std::map<std::string, Stored> results_;        // run id -> what it gave
   std::map<std::string, bool> asked_;            // run ids asked by this calibration
   std::unique_ptr<sweep::Store> store_;
+  sweep::Executor* farm_ = nullptr;
   int session_ = 0;
   nlohmann::json session_info_;
   RunCounts counts_;

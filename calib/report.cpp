@@ -15,6 +15,7 @@
 #include "fit/plot.hpp"
 #include "fit/report.hpp"
 #include "sweep/interrupt.hpp"
+#include "sweep/mpi_farm.hpp"
 
 namespace hca::calib {
 
@@ -255,9 +256,22 @@ std::string report_table(const nlohmann::json& r) {
 
 int run_calibrate(const CalibrateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Under mpirun, rank 0 calibrates (the only writer) and farms each batch's runs over ranks
+  // 1..N-1, which make each task's point from the values it carries (the design grows as the
+  // optimizer asks).
+  sweep::MpiSession mpi_session;
+  const sweep::MpiContext& mpi = mpi_session.context();
+  std::unique_ptr<sweep::Executor> farm;
+  if (mpi.active && mpi.rank == 0) farm = sweep::make_mpi_farm(mpi);  // stops the workers on any exit
   const Calibration cal = read_calibration(o.file);
   const std::string method = o.method.empty() ? cal.method : o.method;
   const std::string db = o.db.empty() ? fmt::format("results/{}/study.sqlite", cal.name) : o.db;
+  if (mpi.active && mpi.rank > 0) {
+    const sweep::Study st = calibration_study(cal);
+    const fs::path dir = fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path();
+    sweep::mpi_worker(mpi, st, [&st](const sweep::Task& t) { return point_of_values(st, t.point, t.values); }, dir);
+    return 0;
+  }
   const fs::path out = o.out_dir.empty() ? (fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path())
                                          : fs::path(o.out_dir);
   const std::size_t jac = 2 * cal.params.size() * cal.rows.size();
@@ -270,8 +284,9 @@ int run_calibrate(const CalibrateOptions& o) {
   if (!o.method.empty()) resume += " --method " + sweep::shell_word(o.method);
   if (!o.out_dir.empty()) resume += " --out " + sweep::shell_word(o.out_dir);
   if (o.jobs > 1) resume += " --jobs " + std::to_string(o.jobs);
-  const sweep::InterruptMessage interrupt("hca calibrate", db, resume);
-  EngineRuns runs(cal, db, o.jobs, o.quiet);
+  std::optional<sweep::InterruptMessage> interrupt;
+  if (!mpi.active) interrupt.emplace("hca calibrate", db, resume);
+  EngineRuns runs(cal, db, o.jobs, o.quiet, farm.get());
   if (!o.quiet)
     std::cerr << fmt::format("hca calibrate: {}: {} parameters, {} data rows, method {}, budget {} runs ({} kept for "
                              "the Jacobian); store {}\n",

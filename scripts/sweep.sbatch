@@ -5,7 +5,8 @@
 #   jid=$(sbatch --parsable --array=0-7 scripts/sweep.sbatch studies/example-grid.toml)
 #   sbatch --dependency=afterok:$jid --wrap \
 #     "hca merge results/example-grid/study.sqlite results/example-grid/shard-*-of-8.sqlite"
-# A shard re-submitted after a failure or a time-out resumes: finished runs are skipped.
+# A shard re-submitted after a failure or a time-out resumes: finished runs are skipped. Resubmit
+# one shard as `hca sweep STUDY.toml --shard i/n` (an array of one task would report n = 1).
 #SBATCH --job-name=hca-sweep
 #SBATCH --cpus-per-task=8
 #SBATCH --time=04:00:00

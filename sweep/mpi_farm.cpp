@@ -65,7 +65,9 @@ class MpiFarm final : public Executor {
     const int r = idle_.front();
     idle_.pop_front();
     state_[std::size_t(r)] = State::busy;
-    send_text(nlohmann::json{{"point", t.point}, {"run_id", t.run_id}, {"attempt", t.attempt}}.dump(), r, kTask);
+    nlohmann::json j = {{"point", t.point}, {"run_id", t.run_id}, {"attempt", t.attempt}};
+    if (!t.values.is_null()) j["values"] = t.values;
+    send_text(j.dump(), r, kTask);
   }
   TaskResult wait() override {
     while (results_.empty()) receive();
@@ -111,8 +113,10 @@ MpiSession::~MpiSession() {
 
 std::unique_ptr<Executor> make_mpi_farm(const MpiContext& ctx) { return std::make_unique<MpiFarm>(ctx); }
 
-void mpi_worker(const MpiContext& ctx, const Study* st, const Design* d,
-                const std::filesystem::path& results_dir) {
+namespace {
+
+// Serves tasks until told to stop; `st` null or `point_of` giving nullopt answers with an error.
+void serve(const MpiContext& ctx, const Study* st, const PointOf& point_of, const std::filesystem::path& results_dir) {
   const std::string name = fmt::format("{}:{}/rank {}", host_name(), getpid(), ctx.rank);
   send_text("", 0, kReady);
   while (true) {
@@ -120,18 +124,37 @@ void mpi_worker(const MpiContext& ctx, const Study* st, const Design* d,
     const std::string s = recv_text(0, src, tag);
     if (tag == kStop) return;
     const auto j = nlohmann::json::parse(s);
-    Task t{j.at("point").get<std::size_t>(), j.at("run_id").get<std::string>(), j.at("attempt").get<int>()};
+    Task t{j.at("point").get<std::size_t>(), j.at("run_id").get<std::string>(), j.at("attempt").get<int>(),
+           j.value("values", nlohmann::json())};
+    const std::optional<Point> point = st ? point_of(t) : std::nullopt;
     TaskResult r;
-    if (st && d && t.point < d->points.size()) {
-      r = execute(*st, d->points[t.point], t, results_dir, name);
+    if (point && point->run_id == t.run_id) {
+      r = execute(*st, *point, t, results_dir, name);
     } else {
       r.task = t;
       r.status = "error";
-      r.message = "worker rank " + std::to_string(ctx.rank) + " could not expand the study";
+      r.message = point ? fmt::format("worker rank {} made run {} for the task's run {} (a design mismatch)",
+                                      ctx.rank, point->run_id, t.run_id)
+                        : "worker rank " + std::to_string(ctx.rank) + " could not expand the study";
       r.worker = name;
     }
     send_text(to_json(r).dump(), 0, kResult);
   }
+}
+
+}  // namespace
+
+void mpi_worker(const MpiContext& ctx, const Study* st, const Design* d,
+                const std::filesystem::path& results_dir) {
+  serve(ctx, st, [d](const Task& t) -> std::optional<Point> {
+    if (!d || t.point >= d->points.size()) return std::nullopt;
+    return d->points[t.point];
+  }, results_dir);
+}
+
+void mpi_worker(const MpiContext& ctx, const Study& st, const PointOf& point_of,
+                const std::filesystem::path& results_dir) {
+  serve(ctx, &st, point_of, results_dir);
 }
 
 #else  // no MPI
@@ -146,6 +169,9 @@ std::unique_ptr<Executor> make_mpi_farm(const MpiContext&) {
   throw std::runtime_error("hca was built without MPI");
 }
 void mpi_worker(const MpiContext&, const Study*, const Design*, const std::filesystem::path&) {
+  throw std::runtime_error("hca was built without MPI");
+}
+void mpi_worker(const MpiContext&, const Study&, const PointOf&, const std::filesystem::path&) {
   throw std::runtime_error("hca was built without MPI");
 }
 

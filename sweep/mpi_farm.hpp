@@ -3,7 +3,9 @@
 // store; ranks 1..N-1 pull tasks one at a time (a worker asks for work whenever it is idle), run
 // them and send back the result as JSON. Every rank reads and expands the study itself, so a task
 // is just a point index and run id.
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sweep/executor.hpp"
@@ -35,6 +37,11 @@ std::unique_ptr<Executor> make_mpi_farm(const MpiContext& ctx);
 // A worker's side: serves tasks until told to stop.
 // `st` and `d` are null when this rank could not expand the study: it answers tasks with errors.
 void mpi_worker(const MpiContext& ctx, const Study* st, const Design* d,
+                const std::filesystem::path& results_dir);
+// The same for a design that grows while it runs (a calibration): `point_of` makes a task's point
+// from the values the task carries (Task::values); nullopt answers the task with an error.
+using PointOf = std::function<std::optional<Point>(const Task& task)>;
+void mpi_worker(const MpiContext& ctx, const Study& st, const PointOf& point_of,
                 const std::filesystem::path& results_dir);
 
 bool mpi_available();

@@ -245,7 +245,7 @@ int run_sweep(const SweepOptions& o) {
   for (std::size_t p : mine) {
     const std::string& s = statuses[d.points[p].run_id];
     const bool redo = o.force || (!is_finished(s) && !(is_failed(s) && !o.rerun_failed));
-    if (redo) todo.push_back(Task{p, d.points[p].run_id, 1});
+    if (redo) todo.push_back(Task{p, d.points[p].run_id, 1, {}});
     else ++skipped;
   }
   std::unique_ptr<Executor> pool;

@@ -13,6 +13,9 @@ struct Task {
   std::size_t point = 0;  // index of the run's first point in the design
   std::string run_id;
   int attempt = 1;
+  // The point's swept values, sent along to MPI workers that cannot know the design (a
+  // calibration's grows as it runs); null for a sweep, whose workers expand the study themselves.
+  nlohmann::json values;
 };
 
 struct TaskResult {

@@ -32,7 +32,7 @@ values = [80, 100, 120]
     s.write_design(st, d);
     const int session = s.begin_session({{"test", true}});
     TaskResult r =
-        execute(st, d.points[0], Task{0, d.points[0].run_id, 1}, std::filesystem::path(db).parent_path(), "test");
+        execute(st, d.points[0], Task{0, d.points[0].run_id, 1, {}}, std::filesystem::path(db).parent_path(), "test");
     EXPECT_EQ(r.status, "ok") << r.message;
     r.profiles.clear();
     hca::ProbeProfile p;
@@ -50,7 +50,7 @@ values = [80, 100, 120]
     r.profiles.push_back(p);
     s.record(r, session, true);
     TaskResult bad;
-    bad.task = Task{1, d.points[1].run_id, 1};
+    bad.task = Task{1, d.points[1].run_id, 1, {}};
     bad.status = "unstable";
     bad.message = "non-finite";
     s.record(bad, session, true);

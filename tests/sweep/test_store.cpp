@@ -26,11 +26,11 @@ values = [80, 100]
     for (const auto& [id, status] : s.run_statuses()) EXPECT_EQ(status, "pending");
     const int session = s.begin_session({{"test", true}});
     s.mark_running({d.points[0].run_id}, session);
-    TaskResult r = execute(st, d.points[0], Task{0, d.points[0].run_id, 1}, std::filesystem::path(db).parent_path(), "test");
+    TaskResult r = execute(st, d.points[0], Task{0, d.points[0].run_id, 1, {}}, std::filesystem::path(db).parent_path(), "test");
     ASSERT_EQ(r.status, "ok") << r.message;
     s.record(r, session, true);
     TaskResult bad;
-    bad.task = Task{1, d.points[1].run_id, 1};
+    bad.task = Task{1, d.points[1].run_id, 1, {}};
     bad.status = "unstable";
     bad.message = "non-finite";
     bad.outcomes = {{"strength_Pa", 1.0}};
