@@ -51,6 +51,8 @@ stored = {rid: (fin, ses) for rid, fin, ses in
 con.close()
 print(f"  {len(stored)} runs stored at the kill")
 expect(len(stored) >= 12, "runs were stored before the kill")
+p = hca("export", db, check=False)
+expect(p.returncode == 0 and p.stdout.count(",ok,") >= len(stored), "`hca export` reads the killed calibration's store", p)
 
 p = hca("calibrate", cal, "--db", db, "--jobs", "2", "-q", "--no-plot", check=False)
 expect(p.returncode == 0, "the restarted calibration finishes", p)
