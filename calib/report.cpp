@@ -266,14 +266,20 @@ int run_calibrate(const CalibrateOptions& o) {
   const Calibration cal = read_calibration(o.file);
   const std::string method = o.method.empty() ? cal.method : o.method;
   const std::string db = o.db.empty() ? fmt::format("results/{}/study.sqlite", cal.name) : o.db;
+  const fs::path store_dir = fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path();
   if (mpi.active && mpi.rank > 0) {
     const sweep::Study st = calibration_study(cal);
-    const fs::path dir = fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path();
-    sweep::mpi_worker(mpi, st, [&st](const sweep::Task& t) { return point_of_values(st, t.point, t.values); }, dir);
+    // a task whose values make no point is answered with an error run (the worker stays up)
+    sweep::mpi_worker(mpi, st, [&st](const sweep::Task& t) -> std::optional<sweep::Point> {
+      try {
+        return point_of_values(st, t.point, t.values);
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
+    }, store_dir);
     return 0;
   }
-  const fs::path out = o.out_dir.empty() ? (fs::path(db).parent_path().empty() ? fs::path(".") : fs::path(db).parent_path())
-                                         : fs::path(o.out_dir);
+  const fs::path out = o.out_dir.empty() ? store_dir : fs::path(o.out_dir);
   const std::size_t jac = 2 * cal.params.size() * cal.rows.size();
   if (std::size_t(cal.budget) < jac + cal.rows.size())
     throw InputError(SourceLoc{cal.file, 0, 0}, "calibrate.budget", std::to_string(cal.budget),
