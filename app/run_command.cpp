@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "engine/params.hpp"
 #include "engine/protocol.hpp"
 #include "engine/run.hpp"
+#include "engine/validity.hpp"
 #include "engine/scene.hpp"
 #ifdef HCA_HAVE_SWEEP
 #include "sweep/fields.hpp"
@@ -130,14 +132,24 @@ void add_run_command(CLI::App& app) {
     // it reached. No first failure: no pair broke.
     const std::optional<StatusClass> cls = status_class(r.status);
     const bool ok = cls == StatusClass::finished;
+    // an outcome beyond a measured limit of the model says so (engine/validity.hpp)
+    const std::vector<ValidityFlag> flags = validity_flags(scene.resolved);
+    auto flagged = [&](const char* outcome) {
+      std::string s;
+      for (const auto& f : flags)
+        if (std::find(f.outcomes.begin(), f.outcomes.end(), outcome) != f.outcomes.end())
+          s += (s.empty() ? " (outside validity: " : "; ") + f.text;
+      return s.empty() ? s : s + ")";
+    };
     const std::string first = o["first_failure_stress_Pa"].is_number()
-                                  ? "first failure " + show(o["first_failure_stress_Pa"], 1e-6) + " MPa"
+                                  ? "first failure " + show(o["first_failure_stress_Pa"], 1e-6) + " MPa" +
+                                        flagged("first_failure_stress_Pa")
                                   : std::string("no pair broke");
     std::cout << fmt::format(
-        "status {} ({}); {} {} MPa at strain {} %; {}; {} steps, {:.2f} s, {:.3g} element-steps/s\nwrote {}\n",
+        "status {} ({}); {} {} MPa{} at strain {} %; {}; {} steps, {:.2f} s, {:.3g} element-steps/s\nwrote {}\n",
         r.status, r.message, ok ? "strength" : "largest stress (not a strength)", show(o["strength_Pa"], 1e-6),
-        show(o["strain_at_peak"], 100), first, o["steps"].get<std::int64_t>(), o["wall_s"].get<double>(),
-        o["element_steps_per_s"].get<double>(), wrote);
+        flagged("strength_Pa"), show(o["strain_at_peak"], 100), first, o["steps"].get<std::int64_t>(),
+        o["wall_s"].get<double>(), o["element_steps_per_s"].get<double>(), wrote);
     // Exit codes (README "Exit codes"): finished 0; not_fitted (the run ended at a limit) 0 with a
     // note; failed (or a status without a class) 1.
     if (cls == StatusClass::not_fitted)

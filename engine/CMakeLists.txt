@@ -4,7 +4,7 @@
 file(GLOB HCA_PROTOCOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/protocols/*.cpp)
 add_library(hca_engine STATIC
   params.cpp param_registry.cpp scene.cpp lattice.cpp simulation.cpp stages.cpp filtration.cpp run.cpp
-  protocol.cpp ${HCA_PROTOCOL_SOURCES})
+  protocol.cpp validity.cpp ${HCA_PROTOCOL_SOURCES})
 target_include_directories(hca_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hca_engine PRIVATE HCA_GIT_DESCRIBE="${HCA_GIT_DESCRIBE}")
 # Nothing reads errno after a square root: without it a square root is one instruction, with no

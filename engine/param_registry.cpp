@@ -100,10 +100,13 @@ void add_material(std::vector<ParamSpec>& v, const std::string& t) {
   v.push_back(positive(t + ".compressive_strength", "Pa", "uniaxial compressive strength sigma_c"));
   v.push_back(real(t + ".strength_ratio", "-", 1.0, inf, false, "lambda = sigma_c / sigma_t"));
   v.push_back(real(t + ".porosity", "-", 0.0, 1.0, true, "initial porosity phi0"));
+  const std::string solid_left = "below 1 (porosity 1 leaves no solid skeleton)";
   if (solid)
-    narrow(v, gain + wet_only,
-           {at("", {}, 0.03146, 1, true, false), at("in a shear scene", {"scene.kind=shear"}, 0, 1, true, false),
-            at(dry, {}, 0, 1, true, false, true)});
+    narrow(v, solid_left + "; " + gain + wet_only,
+           {at("", {}, 0.03146, 1, true, true), at("in a shear scene", {"scene.kind=shear"}, 0, 1, true, true),
+            at(dry, {}, 0, 1, true, true, true)});
+  else
+    narrow(v, solid_left, {at("", {}, 0, 1, true, true), at(dry, {}, 0, 1, true, true, true)});
   // above 1e-3 m^2 (far past any rock, and past Darcy flow) the implicit filtration solve cannot
   // meet its tolerance: at 1e20 m^2 it missed it in every step
   v.push_back(real(t + ".permeability", "m^2", 0.0, 1e-3, false,

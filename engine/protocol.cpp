@@ -72,16 +72,23 @@ Lattice sample_lattice(const Scene& scene) {
   return make_hex_lattice(scene.width_m, scene.height_m, scene.element_size_m, scene.periodic_x);
 }
 
+Material solid_of(const nlohmann::json& r) {
+  Material m;
+  m.young_modulus_Pa = r.at("solid.young_modulus").get<double>();
+  m.bulk_modulus_Pa = r.at("solid.bulk_modulus").get<double>();
+  m.grain_bulk_modulus_Pa = r.at("solid.grain_bulk_modulus").get<double>();
+  m.porosity = r.at("solid.porosity").get<double>();
+  m.density_kg_m3 = r.at("solid.density").get<double>();
+  m.compressive_strength_Pa = r.at("solid.compressive_strength").get<double>();
+  m.derive();
+  return m;
+}
+
 nlohmann::json derived_values(const nlohmann::json& r) {
   const ProtocolSpec& spec = protocol_spec(r.at("scene.kind").get<std::string>());
   nlohmann::json j = spec.derived_layout(r);
   if (r.contains("fluid.viscosity")) {  // a wet scene records every fluid.* key
-    Material m;
-    m.young_modulus_Pa = r.at("solid.young_modulus").get<double>();
-    m.bulk_modulus_Pa = r.at("solid.bulk_modulus").get<double>();
-    m.grain_bulk_modulus_Pa = r.at("solid.grain_bulk_modulus").get<double>();
-    m.porosity = r.at("solid.porosity").get<double>();
-    m.derive();
+    const Material m = solid_of(r);
     j["solid_poisson_ratio"] = m.poisson_ratio;
     j["solid_biot_a"] = m.biot_a;
     const Plane plane = r.at("scene.plane").get<std::string>() == "stress" ? Plane::stress : Plane::strain;

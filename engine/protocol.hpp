@@ -132,6 +132,10 @@ struct ProtocolSpec {
   // mass-scaled run may take at most this (numerics.inertia_strain_rate; docs/model.md
   // "Mass scaling").
   double quasi_static_inertia_number;
+  // The same for the first failure, which is quasi-static to a faster rate (engine/validity.hpp).
+  double first_failure_inertia_number;
+  // Whether a resolved scene record is driven at loading.strain_rate (the inertia limits apply).
+  bool (*rate_driven)(const nlohmann::json& resolved);
   // Reads the protocol's own keys into the scene (Scene::loading's common part, its
   // ProtocolParams); throws InputError.
   void (*resolve)(SceneReader& reader, Scene& scene);
@@ -169,5 +173,7 @@ Lattice sample_lattice(const Scene& scene);
 // K_fl a^2 beta/(phi0 K) in the scene's plane); and the kind's layout (ProtocolSpec::derived_layout).
 // The run computes the same values with the same functions; reports read them from here.
 nlohmann::json derived_values(const nlohmann::json& resolved);
+// The solid's material of a resolved scene record (its given constants, derived).
+Material solid_of(const nlohmann::json& resolved);
 
 }  // namespace hca

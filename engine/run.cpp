@@ -10,6 +10,7 @@
 
 #include "engine/protocol.hpp"
 #include "engine/simulation.hpp"
+#include "engine/validity.hpp"
 
 #ifndef HCA_GIT_DESCRIBE
 #define HCA_GIT_DESCRIBE "unknown"
@@ -362,6 +363,7 @@ RunResult RunLoop::finish() {
                  {"scene", scene_.resolved},
                  {"derived", derived_},
                  {"outcomes", res.outcomes},
+                 {"validity", to_json(validity_flags(scene_.resolved))},
                  {"provenance", provenance()}};
   if (!at_peak_.x.empty()) profiles_.push_back(at_peak_);
   res.profiles = profiles_;

@@ -3,6 +3,7 @@
 
 #include "engine/protocol.hpp"
 #include "engine/scene_reader.hpp"
+#include "engine/validity.hpp"
 
 #include <fmt/format.h>
 #include <openssl/evp.h>
@@ -23,6 +24,9 @@ Material read_material(SceneReader& g, const std::string& t, const Material& d) 
   m.compressive_strength_Pa = g.real(t + ".compressive_strength", d.compressive_strength_Pa);
   m.strength_ratio = g.real(t + ".strength_ratio", d.strength_ratio);
   m.porosity = g.real(t + ".porosity", d.porosity);
+  if (!(m.porosity < 1))
+    throw InputError(g.where(t + ".porosity"), t + ".porosity", fmt::format("{}", m.porosity),
+                     "porosity 1 leaves no solid skeleton (an element of pore alone)", "a porosity below 1");
   m.permeability_m2 = g.real(t + ".permeability", d.permeability_m2);
   m.pore_pressure_factor = g.real(t + ".pore_pressure_factor", d.pore_pressure_factor);
   m.internal_friction = g.real(t + ".internal_friction", d.internal_friction);
@@ -204,10 +208,8 @@ void check_mass_scaling(SceneReader& g, const Scene& s) {
                      "scales the inertia to a strain rate, and this test is not driven at a strain rate",
                      "a strain-rate-driven loading, or remove the key");
   // the inertia number of the scaled run: its wave transit over its loading time
-  const double cp = p_wave_speed(s.solid, s.plane);
-  const double eps_ref = s.solid.compressive_strength_Pa / s.solid.young_modulus_Pa;
   const double rate = std::max(s.loading.strain_rate_1_s, s.numerics.inertia_strain_rate_1_s);
-  const double inertia_number = rate * s.height_m / (cp * eps_ref);
+  const double inertia_number = hca::inertia_number(s.solid, s.plane, rate, s.height_m);
   const double guard = protocol_spec(s.kind).quasi_static_inertia_number;
   if (s.numerics.mass_scale > 1 && inertia_number > guard)
     throw InputError(where, "numerics.inertia_strain_rate", value,

@@ -27,6 +27,9 @@ constexpr const char* kStrain = "shear_strain";  // the reading's names
 // A' = 2 MPa stay within 0.5% of their 12.5 1/s values at h = 2 and 0.3 GPa; 100 1/s (0.074)
 // moves tau_c by 0.68-0.85% at h = 2 GPa.
 constexpr double kQuasiStaticInertiaNumber = 0.037;
+// The first failure: within 0.15% of 12.5 1/s up to 100 1/s (0.0739) in every case of the front;
+// 200 1/s (0.148) moves it by 0.79-0.86% at h = 2 GPa. 100 1/s, rounded up.
+constexpr double kFirstFailureInertiaNumber = 0.074;
 constexpr const char* kStress = "shear_stress_Pa";
 constexpr const char* kStage1Failure = "stage1_failure";
 }  // namespace
@@ -45,6 +48,8 @@ ProtocolSpec ShearProtocol::spec() {
           &solid_defaults,
           "biot",
           kQuasiStaticInertiaNumber,
+          kFirstFailureInertiaNumber,
+          [](const nlohmann::json&) { return true; },  // always sheared at loading.strain_rate
           &resolve,
           &derived_layout,
           nullptr,  // the rectangle, periodic in x

@@ -21,6 +21,9 @@ constexpr const char* kStrain = "axial_strain";  // the reading's names
 // it (docs/model.md "Mass scaling": the peak at 50 1/s, 0.082, is 0.7% above the 25 1/s one, 25
 // against 12.5 1/s 0.15%; the first failure is quasi-static up to 100 1/s).
 constexpr double kQuasiStaticInertiaNumber = 0.045;
+// The first failure: quasi-static up to 100 1/s for the Fig. 1 sample (0.1635: 65.371 against
+// 65.393 MPa at 12.5 1/s, docs/model.md "Mass scaling"), the largest rate measured; 1% above it.
+constexpr double kFirstFailureInertiaNumber = 0.165;
 constexpr const char* kStress = "axial_stress_Pa";
 }
 
@@ -37,6 +40,8 @@ ProtocolSpec UniaxialProtocol::spec() {
           &solid_defaults,
           "stress",
           kQuasiStaticInertiaNumber,
+          kFirstFailureInertiaNumber,
+          [](const nlohmann::json& r) { return r.value("loading.mode", std::string("velocity")) == "velocity"; },
           &resolve,
           [](const nlohmann::json&) { return nlohmann::json::object(); },
           nullptr,  // the rectangle

@@ -2,7 +2,7 @@ add_executable(engine_tests
   test_params.cpp test_laws.cpp test_patch.cpp test_elastic.cpp test_wave.cpp
   test_strength.cpp test_plasticity.cpp test_conservation.cpp test_fluid.cpp test_collapse.cpp
   test_materials.cpp test_force_mode.cpp test_mandel_closed_form.cpp test_post_failure.cpp
-  test_shear.cpp test_levers.cpp test_protocol_table.cpp test_param_ranges.cpp)
+  test_shear.cpp test_levers.cpp test_protocol_table.cpp test_param_ranges.cpp test_validity.cpp)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(engine_tests PRIVATE hca_engine hca_laws_common GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -12,7 +12,7 @@ target_compile_definitions(engine_tests PRIVATE HCA_SOURCE_DIR="${PROJECT_SOURCE
 # test: CMake 3.25's gtest_discover_tests cannot pass a list-valued property (LABELS "a;b" arrives
 # as LABELS a b), so these entries carry their kind, not the area.
 set(HCA_ENGINE_UNIT_SUITES
-    "BadInput.*:DocumentedRange.*:Identity.*:Vocabulary.*:CoulombContact.*:CSolid.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:PlaneClosure.*:StressInvariants.*:PoreFluidLaw.*")
+    "BadInput.*:DocumentedRange.*:Identity.*:Validity.*:Vocabulary.*:CoulombContact.*:CSolid.*:DruckerPrager.*:Material.*:Nikolaevskiy.*:PairElastic.*:PlaneClosure.*:StressInvariants.*:PoreFluidLaw.*")
 gtest_discover_tests(engine_tests TEST_FILTER "${HCA_ENGINE_UNIT_SUITES}"
                      DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 gtest_discover_tests(engine_tests TEST_FILTER "-${HCA_ENGINE_UNIT_SUITES}"
@@ -40,3 +40,9 @@ if(HCA_LAYERING_PYTHON)
   set_tests_properties(layering_includes layering_includes_bites PROPERTIES LABELS "engine;unit"
                        ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# A run beyond a measured limit says so in its printed line (engine/validity.hpp): the dry Fig. 1
+# sample at 500 1/s (inertia number 0.818), W/d = 10.
+add_test(NAME cli_outside_validity
+         COMMAND sh -c "$<TARGET_FILE:hca> run ${PROJECT_SOURCE_DIR}/scenes/uniaxial-dry.toml --set sample.element_size=0.001 --set loading.strain_rate=500 --out \"$(mktemp -d)\" | grep -F 'MPa (outside validity: inertia number 0.818 > 0.045)'")
+set_tests_properties(cli_outside_validity PROPERTIES LABELS "engine;unit")
