@@ -45,4 +45,4 @@ endif()
 # sample at 500 1/s (inertia number 0.818), W/d = 10.
 add_test(NAME cli_outside_validity
          COMMAND sh -c "$<TARGET_FILE:hca> run ${PROJECT_SOURCE_DIR}/scenes/uniaxial-dry.toml --set sample.element_size=0.001 --set loading.strain_rate=500 --out \"$(mktemp -d)\" | grep -F 'MPa (outside validity: inertia number 0.818 > 0.045)'")
-set_tests_properties(cli_outside_validity PROPERTIES LABELS "engine;unit")
+set_tests_properties(cli_outside_validity PROPERTIES LABELS "engine;physics")
