@@ -15,7 +15,7 @@ endif()
 if(HCA_BUILD_SWEEP AND HCA_BUILD_FIT)
   # `hca fit STUDY.toml` / `hca plot STUDY.toml`: the fitter reads the study's results store.
   target_sources(hca PRIVATE study_table.cpp report_command.cpp report_sections.cpp report_uniaxial.cpp report_shear.cpp
-                             report_shear_fig5.cpp report_shear_fig7.cpp)
+                             report_shear_fig5.cpp report_shear_fig7.cpp report_shear_facts.cpp)
   target_compile_definitions(hca PRIVATE HCA_HAVE_STUDY_FIT)
   # `hca calibrate CALIB.toml`: scene keys fitted to a measured table through a study store (calib/).
   target_sources(hca PRIVATE calibrate_command.cpp ../calib/calibration.cpp ../calib/engine_runs.cpp

@@ -57,6 +57,7 @@ std::vector<ReportSection> uniaxial_report_sections();    // app/report_uniaxial
 std::vector<ReportSection> shear_fig4_report_sections();  // app/report_shear.cpp: fig4
 std::vector<ReportSection> shear_fig5_report_sections();  // app/report_shear_fig5.cpp: fig5 (with Fig. 6)
 std::vector<ReportSection> shear_fig7_report_sections();  // app/report_shear_fig7.cpp: fig7
+std::vector<ReportSection> shear_facts_report_sections(); // app/report_shear_facts.cpp: facts (last: reads the others' numbers)
 
 // Every section known to `hca report`, in the order they are written: the registrations above, in
 // turn (app/report_sections.cpp; a new report file adds its registration there).

@@ -8,7 +8,7 @@ namespace hca::cli {
 std::vector<ReportSection> report_sections() {
   std::vector<ReportSection> all;
   for (auto* registration : {uniaxial_report_sections, shear_fig4_report_sections, shear_fig5_report_sections,
-                             shear_fig7_report_sections})
+                             shear_fig7_report_sections, shear_facts_report_sections})
     for (ReportSection& s : registration()) all.push_back(std::move(s));
   return all;
 }

@@ -78,6 +78,7 @@ std::vector<Row> rows_of(const ReportContext& c) {
     r.width_fraction = layout.at("interface_width_fraction").get<double>();
     r.boundary = s.contains("fluid.boundary_top") ? str(s, "fluid.boundary_top", id) : std::string("impermeable");
     r.hardening_Pa = num(s, "interface.hardening_modulus", id);
+    r.yield_Pa = num(s, "interface.yield_stress", id);
     r.b = num(s, "interface.pore_pressure_factor", id);
     r.rule = s.contains("fluid.pore_volume_rule") ? str(s, "fluid.pore_volume_rule", id) : std::string("biot");
     r.tau_Pa = tau[i];
@@ -86,6 +87,10 @@ std::vector<Row> rows_of(const ReportContext& c) {
     out.push_back(r);
   }
   return out;
+}
+
+bool one_interface(const std::vector<Row>& rows) {
+  return levels(rows, &Row::hardening_Pa).size() <= 1 && levels(rows, &Row::yield_Pa).size() <= 1;
 }
 
 std::vector<double> levels(const std::vector<Row>& rows, double Row::*member) {
@@ -244,7 +249,7 @@ bool fig4_applies(const ReportContext& c) {
   const auto rows = shear::rows_of(c);
   for (const Row& r : rows)
     if (!r.undrained) return false;
-  return shear::levels(rows, &Row::sigma_n_Pa).size() >= 4;
+  return shear::one_interface(rows) && shear::levels(rows, &Row::sigma_n_Pa).size() >= 4;
 }
 
 void fig4_write(ReportContext& c) {

@@ -26,13 +26,16 @@ struct Row {
   int layer_rows = 0, spacings = 0;
   double height_m = 0;            // L
   std::string boundary;           // fluid boundary of the surfaces: "impermeable" or "held"
-  double hardening_Pa = 0, b = 0;
+  double hardening_Pa = 0, yield_Pa = 0, b = 0;  // the layer's h, Y0 and b
   std::string rule;               // fluid.pore_volume_rule
   double tau_Pa = 0, first_Pa = 0, strain_at_peak = 0;
 };
 
 bool is_shear_study(const ReportContext& c);
 std::vector<Row> rows_of(const ReportContext& c);
+// Whether the rows share one interface (h and Y0): the figure sections draw one, the fact section
+// (app/report_shear_facts.cpp) compares several.
+bool one_interface(const std::vector<Row>& rows);
 
 // The distinct values of a member over rows (sorted, to 1e-9 relative).
 std::vector<double> levels(const std::vector<Row>& rows, double Row::*member);

@@ -31,7 +31,8 @@ bool fig5_applies(const ReportContext& c) {
   std::vector<Row> wet;
   for (const Row& r : rows)
     if (!r.undrained) wet.push_back(r);
-  return shear::levels(wet, &Row::a_prime_Pa).size() >= 4 && shear::levels(rows, &Row::sigma_n_Pa).size() == 1 &&
+  return shear::one_interface(rows) && shear::levels(wet, &Row::a_prime_Pa).size() >= 4 &&
+         shear::levels(rows, &Row::sigma_n_Pa).size() == 1 &&
          shear::levels(rows, &Row::width_fraction).size() == 1 &&
          std::all_of(rows.begin(), rows.end(), [&](const Row& r) { return r.boundary == rows.front().boundary; });
 }

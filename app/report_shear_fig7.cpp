@@ -28,7 +28,7 @@ bool fig7_applies(const ReportContext& c) {
   std::vector<Row> wet;
   for (const Row& r : rows)
     if (!r.undrained) wet.push_back(r);
-  return shear::levels(wet, &Row::a_prime_Pa).size() >= 2 &&
+  return shear::one_interface(rows) && shear::levels(wet, &Row::a_prime_Pa).size() >= 2 &&
          (shear::levels(wet, &Row::sigma_n_Pa).size() >= 2 || shear::levels(wet, &Row::width_fraction).size() >= 2);
 }
 

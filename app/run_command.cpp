@@ -150,12 +150,12 @@ void add_run_command(CLI::App& app) {
         r.status, r.message, ok ? "strength" : "largest stress (not a strength)", show(o["strength_Pa"], 1e-6),
         flagged("strength_Pa"), show(o["strain_at_peak"], 100), first, o["steps"].get<std::int64_t>(),
         o["wall_s"].get<double>(), o["element_steps_per_s"].get<double>(), wrote);
-    // Exit codes (README "Exit codes"): finished 0; not_fitted (the run ended at a limit) 0 with a
+    // Exit codes (README "Exit codes"): finished 0; not_fitted (a limit, or a stop that is no strength) 0 with a
     // note; failed (or a status without a class) 1.
     if (cls == StatusClass::not_fitted)
-      std::cerr << fmt::format("hca run: note: status {} ended the run at a limit: its largest stress is not a "
-                               "strength (fits leave it out)\n",
-                               r.status);
+      std::cerr << fmt::format("hca run: note: status {} ({}): its largest stress is not a strength (fits leave "
+                               "it out)\n",
+                               r.status, status_meaning(r.status));
     else if (!ok)
       throw std::runtime_error(fmt::format("the run failed: status {} ({})", r.status, r.message));
   });

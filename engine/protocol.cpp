@@ -59,6 +59,12 @@ std::optional<StatusClass> status_class(std::string_view status) {
   return std::nullopt;
 }
 
+std::string status_meaning(std::string_view status) {
+  for (const StatusSpec& s : run_statuses())
+    if (status == s.name) return s.meaning;
+  return "an unknown status";
+}
+
 std::vector<std::string> statuses_of(StatusClass c) {
   std::vector<std::string> v;
   for (const StatusSpec& s : run_statuses())

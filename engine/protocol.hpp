@@ -105,6 +105,9 @@ class Protocol {
   virtual nlohmann::json derived(const Simulation&) const { return nlohmann::json::object(); }
   virtual std::uint32_t probe_element() const = 0;  // "the centre"
   virtual void take_profile(const Simulation& sim, ProbeProfile& p) const = 0;
+  // Profiles the protocol took itself, at moments of its own (labels of its own, e.g. the shear
+  // kind's "stage2_start" and "pre_peak"); the run stores them after the run loop's.
+  virtual std::vector<ProbeProfile> own_profiles() const { return {}; }
 };
 
 // A scene kind's row of the table: its name and everything it owns.
@@ -161,6 +164,8 @@ const ProtocolSpec& protocol_spec(const std::string& kind);  // throws std::logi
 const std::vector<StatusSpec>& run_statuses();
 // The class of a status; nullopt for a name no run ends with ("pending", "running", unknown).
 std::optional<StatusClass> status_class(std::string_view status);
+// What a status means (StatusSpec::meaning); "an unknown status" for a name no run ends with.
+std::string status_meaning(std::string_view status);
 // The statuses of one class, in run_statuses() order.
 std::vector<std::string> statuses_of(StatusClass c);
 

@@ -323,9 +323,11 @@ void RunLoop::add_fluid_outcomes(RunResult& res) {
   // events that must not pass unnoticed: counted and reported with the outcomes
   o["filtration_unconverged_steps"] = fl.implicit_unconverged_steps;
   o["pressure_no_root_element_steps"] = fl.pressure_no_root;
-  // an "ok" must be a trustworthy result: a run whose pore pressures were not solved ends as a
-  // named failure (fits select status ok), its numbers kept for inspection
-  if (status_ == "ok" && (fl.implicit_unconverged_steps > 0 || fl.pressure_no_root > 0)) {
+  // a run that ended with numbers (class finished or not_fitted) must have trustworthy ones: a run
+  // whose pore pressures were not solved ends as a named failure (fits select status ok), its
+  // numbers kept for inspection
+  const auto cls = status_class(status_);
+  if (cls && *cls != StatusClass::failed && (fl.implicit_unconverged_steps > 0 || fl.pressure_no_root > 0)) {
     status_ = res.status = "fluid_unconverged";
     message_ = res.message = fmt::format(
         "{} implicit filtration solves missed their tolerance and {} element pressure updates "
@@ -366,6 +368,7 @@ RunResult RunLoop::finish() {
                  {"validity", to_json(validity_flags(scene_.resolved))},
                  {"provenance", provenance()}};
   if (!at_peak_.x.empty()) profiles_.push_back(at_peak_);
+  for (ProbeProfile& p : protocol_.own_profiles()) profiles_.push_back(std::move(p));
   res.profiles = profiles_;
   res.series = std::move(series_);
   write_files(res);

@@ -20,7 +20,15 @@ namespace hca {
 // Bumped whenever a change of the engine changes the numbers a scene produces.
 // hca-model-2: the pore-volume rule sees the plastic return (wet plastic runs moved; uniaxial
 // elastic-brittle results are bit for bit those of hca-model-1, tests/study/test_golden_uniaxial.py)
-inline constexpr const char* kModelVersion = "hca-model-2";
+// hca-model-3: a shear run that stops on a stress drop without band fracture ends
+// drop_without_band (not fitted), no longer ok; shear runs record the layer's rows and the blocks
+// at the start of stage 2, at the peak and at 0.96 of the peak strain (the numbers of every run
+// are bit for bit those of hca-model-2)
+// hca-model-4: the shear layer's default hardening h is 0.3 GPa (2 GPa before) and its yield
+// stress Y0 13.56 MPa (the solid's 21.7 MPa before), chosen from the paper's pressure facts
+// (docs/results.md); a run that sets both interface keys is bit for bit that of hca-model-3, but a wet run that ended at a limit or without band fracture with
+// unsolved pore pressures now ends fluid_unconverged (as an ok run did)
+inline constexpr const char* kModelVersion = "hca-model-4";
 
 enum class Plane { stress, strain };
 enum class Damping { pair_viscous, local, none };

@@ -11,6 +11,7 @@ add_library(hca_fit STATIC
   c_solid_form.cpp
   plot.cpp
   fit_cli.cpp
+  shear_facts.cpp
 )
 # Public include dir = project root, so code includes "fit/xxx.hpp".
 get_filename_component(HCA_FIT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)

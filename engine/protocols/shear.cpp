@@ -18,7 +18,14 @@ constexpr double kSettleMinTransits = 5, kSettleMaxTransits = 400;
 constexpr double kSettleKinetic = 1e-6;   // kinetic / stored energy
 constexpr double kSettleNormal = 1e-3;    // |sigma_N measured / target - 1|
 constexpr double kBandBroken = 0.9;       // broken fraction of a row gap's pairs: fracture
-constexpr double kInterfaceHardening = 2e9;  // h of the layer (docs/model.md: its uniaxial diagram)
+// The layer's hardening h and initial yield stress Y0: the one setting of the identification scan
+// (studies/shear-identification-96.toml; docs/results.md, "Shear: the paper's facts") at which the
+// paper's pressure facts F1, F2, F3 and F5 all hold and every run ends in band fracture. On the
+// layer's uniaxial diagram: yield at 0.5 sigma_c (Y0 = 0.5 sigma_c (1/sqrt(3) - beta/3) with the
+// base sigma_c = 70 MPa, beta = 0.57), fracture at sigma_c after a plastic shear strain of 4.52 %
+// (hca-model-4; before: h = 2 GPa and the solid's Y0 = 21.7 MPa, yield at 0.8 sigma_c, 0.27 %).
+constexpr double kInterfaceHardening = 0.3e9;
+constexpr double kInterfaceYield = 13.56e6;
 constexpr const char* kKind = "shear";
 constexpr const char* kStrain = "shear_strain";  // the reading's names
 // The mass-scaling guard: the sample of Figs. 4-7 (L = 10 mm, c_P = 2901 m/s) at 50 1/s has
@@ -32,6 +39,10 @@ constexpr double kQuasiStaticInertiaNumber = 0.037;
 constexpr double kFirstFailureInertiaNumber = 0.074;
 constexpr const char* kStress = "shear_stress_Pa";
 constexpr const char* kStage1Failure = "stage1_failure";
+constexpr const char* kDropWithoutBand = "drop_without_band";
+// The row captures for the pre-peak profile: every factor 1.002 of shear strain from 1e-5, kept
+// from 0.95 of the running peak strain; the one nearest 0.96 of the final peak strain is stored.
+constexpr double kLadderStart = 1e-5, kLadderRatio = 1.002, kLadderKeep = 0.95, kPrePeakFraction = 0.96;
 }  // namespace
 
 ProtocolSpec ShearProtocol::spec() {
@@ -40,7 +51,10 @@ ProtocolSpec ShearProtocol::spec() {
           Plane::strain,
           {FluidFace::drained, FluidFace::impermeable, FluidFace::held},
           {{kStage1Failure, StatusClass::failed,
-            "pairs broke while the normal stress was applied, before any shear: no shear strength"}},
+            "pairs broke while the normal stress was applied, before any shear: no shear strength"},
+           {kDropWithoutBand, StatusClass::not_fitted,
+            "the shear stress fell below run.stop_drop_fraction of its peak without band fracture (90% of "
+            "the pairs across one of the layer's row gaps broken): the stop is no shear strength"}},
           kStrain,
           kStress,
           &add_keys,
@@ -150,6 +164,7 @@ void ShearProtocol::resolve(SceneReader& g, Scene& s) {
   layer.fracture = true;
   layer.pore_pressure_factor = 1.0;
   layer.hardening_modulus_Pa = kInterfaceHardening;
+  layer.yield_stress_Pa = kInterfaceYield;
   p.interface = read_material_table(g, "interface", layer);
   s.protocol_params = std::move(params);
 }
@@ -271,18 +286,59 @@ void ShearProtocol::start_shear(Simulation& sim) {
       if (face == FluidFace::held)
         for (const auto i : g[group].elements) sim.hold_pressure({i}, e.pore_pressure[i]);
   }
+  if (scene_.fluid) capture(sim, stage2_start_, "stage2_start");
+  next_capture_strain_ = kLadderStart;
   stage2_start_s_ = t;
   stage_ = 2;
 }
 
-bool ShearProtocol::layer_fractured(const Simulation& sim) const {
+void ShearProtocol::capture(const Simulation& sim, Moment& m, const char* label) const {
+  m.rows.label = label;
+  m.rows.strain = shear_strain(sim);
+  m.rows.stress = shear_stress(sim);
+  take_profile(sim, m.rows);
+  const auto& e = sim.elements();
+  const auto& L = sim.lattice();
+  const int first = layout_.first_layer_row, last = first + layout_.layer_rows;
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (L.row[i] < first || L.row[i] >= last) {
+      s += e.pore_pressure[i];
+      ++n;
+    }
+  m.blocks_pore_pressure_Pa = s / double(n);
+}
+
+const ProbeProfile* ShearProtocol::pre_peak() const {
+  const ProbeProfile* best = nullptr;
+  const double target = kPrePeakFraction * strain_at_peak_;
+  for (const auto& p : ladder_)
+    if (p.strain <= strain_at_peak_ && (!best || std::abs(p.strain - target) < std::abs(best->strain - target)))
+      best = &p;
+  return best;
+}
+
+std::vector<ProbeProfile> ShearProtocol::own_profiles() const {
+  std::vector<ProbeProfile> v;
+  if (!stage2_start_.rows.x.empty()) v.push_back(stage2_start_.rows);
+  if (const ProbeProfile* p = pre_peak()) v.push_back(*p);
+  return v;
+}
+
+double ShearProtocol::band_broken_fraction(const Simulation& sim) const {
   const auto& linked = sim.pairs().linked;
+  double most = 0;
   for (const auto& gap : gap_pairs_) {
     std::size_t broken = 0;
     for (const auto k : gap) broken += linked[k] ? 0 : 1;
-    if (!gap.empty() && double(broken) >= kBandBroken * double(gap.size())) return true;
+    if (!gap.empty()) most = std::max(most, double(broken) / double(gap.size()));
   }
-  return false;
+  return most;
+}
+
+bool ShearProtocol::layer_fractured(const Simulation& sim) const {
+  return band_broken_fraction(sim) >= kBandBroken;
 }
 
 void ShearProtocol::after_step(Simulation& sim) {
@@ -299,10 +355,24 @@ void ShearProtocol::after_step(Simulation& sim) {
       start_shear(sim);
     return;
   }
-  const double tau = shear_stress(sim);
+  const double tau = shear_stress(sim), gamma = shear_strain(sim);
   if (tau > peak_tau_) {
     peak_tau_ = tau;
     normal_at_peak_ = normal_stress(sim);
+    strain_at_peak_ = gamma;
+    if (scene_.fluid) capture(sim, at_peak_, "peak");
+  }
+  if (gamma >= next_capture_strain_) {  // the strain ladder of the pre-peak profile
+    ProbeProfile p;
+    p.label = "pre_peak";
+    p.strain = gamma;
+    p.stress = tau;
+    take_profile(sim, p);
+    ladder_.push_back(std::move(p));
+    next_capture_strain_ = gamma * kLadderRatio;
+    const auto keep = std::find_if(ladder_.begin(), ladder_.end(),
+                                   [&](const ProbeProfile& q) { return q.strain >= kLadderKeep * strain_at_peak_; });
+    ladder_.erase(ladder_.begin(), keep);
   }
   if (sim.steps() % check_every_ == 0 && sim.broken_pairs() > 0 && !fractured_)
     fractured_ = layer_fractured(sim);
@@ -335,7 +405,7 @@ std::int64_t ShearProtocol::steps_guess(const Simulation& sim) const {
                       gamma_guess / (scene_.loading.strain_rate_1_s * sim.dt()));
 }
 
-StopDecision ShearProtocol::stop(const Simulation&, const Reading& now, const RunProgress& pr) const {
+StopDecision ShearProtocol::stop(const Simulation& sim, const Reading& now, const RunProgress& pr) const {
   if (stage_ < 2) return {};
   const auto& lim = scene_.limits;
   // a sample damaged before it is sheared has no shear strength to give (docs/model.md): e.g. an
@@ -348,8 +418,17 @@ StopDecision ShearProtocol::stop(const Simulation&, const Reading& now, const Ru
     return {true, "ok",
             fmt::format("the layer fractured: {:.0f}% of the pairs across one of its row gaps broke",
                         100 * kBandBroken)};
-  if (pr.broken_pairs > 0 && now.stress < lim.stop_drop_fraction * pr.peak_stress)
-    return {true, "ok", fmt::format("shear stress fell below {} of its peak", lim.stop_drop_fraction)};
+  // a drop is a fracture only with the band: checked once more here (the band is checked every
+  // check_every_ steps, the drop every step)
+  if (pr.broken_pairs > 0 && now.stress < lim.stop_drop_fraction * pr.peak_stress) {
+    const double band = band_broken_fraction(sim);
+    if (band >= kBandBroken)
+      return {true, "ok", fmt::format("shear stress fell below {} of its peak; the layer fractured", lim.stop_drop_fraction)};
+    return {true, kDropWithoutBand,
+            fmt::format("shear stress fell below {} of its peak without band fracture: at most {:.0f}% of the pairs "
+                        "across one of the layer's row gaps broke (a band is {:.0f}%)",
+                        lim.stop_drop_fraction, 100 * band, 100 * kBandBroken)};
+  }
   if (now.strain >= lim.max_strain)
     return {true, "max_strain", fmt::format("reached run.max_strain = {}", lim.max_strain)};
   return {};
@@ -365,10 +444,37 @@ nlohmann::json ShearProtocol::derived_outcomes() const {
   return o;
 }
 
-nlohmann::json ShearProtocol::outcomes(const Simulation&) const {
+// A moment's rows: the layer's centre row (the probe's) and its two edge rows, and the blocks.
+void ShearProtocol::add_moment(nlohmann::json& o, const Moment& m, const char* tag) const {
+  const auto& P = m.rows.pressure;
+  if (P.empty()) return;
+  const int first = layout_.first_layer_row, last = first + layout_.layer_rows - 1;
+  const int mid = first + layout_.layer_rows / 2;
+  o[fmt::format("layer_centre_pore_pressure_{}_Pa", tag)] = P[mid];
+  o[fmt::format("layer_bottom_edge_pore_pressure_{}_Pa", tag)] = P[first];
+  o[fmt::format("layer_top_edge_pore_pressure_{}_Pa", tag)] = P[last];
+  o[fmt::format("blocks_pore_pressure_{}_Pa", tag)] = m.blocks_pore_pressure_Pa;
+}
+
+nlohmann::json ShearProtocol::outcomes(const Simulation& sim) const {
   nlohmann::json o = stage1_;
   o["normal_stress_at_peak_Pa"] = normal_at_peak_;
-  o["layer_fractured"] = fractured_;
+  o["layer_band_broken_fraction"] = band_broken_fraction(sim);
+  o["layer_fractured"] = fractured_ || layer_fractured(sim);
+  add_moment(o, stage2_start_, "stage2_start");
+  add_moment(o, at_peak_, "at_peak");
+  // the rows' effective mean stress (sigma_mean + (P - P0), sigma_zz included) at 0.96 of the
+  // peak strain
+  if (const ProbeProfile* p = pre_peak()) {
+    const double P0 = scene_.fluid ? scene_.fluid->initial_pressure_Pa : 0.0;
+    const int first = layout_.first_layer_row, last = first + layout_.layer_rows - 1;
+    const int mid = first + layout_.layer_rows / 2;
+    auto eff = [&](int r) { return p->mean[r] + (p->pressure[r] - P0); };
+    o["pre_peak_profile_strain"] = p->strain;
+    o["layer_centre_effective_mean_stress_pre_peak_Pa"] = eff(mid);
+    o["layer_bottom_edge_effective_mean_stress_pre_peak_Pa"] = eff(first);
+    o["layer_top_edge_effective_mean_stress_pre_peak_Pa"] = eff(last);
+  }
   return o;
 }
 

@@ -4,8 +4,9 @@
 // L = sample.height, a layer of sample.interface_width (L0, a whole number of rows) in the middle.
 //
 // Layout: material 0 = the blocks (solid.*: elastic, unbreakable by default), material 1 = the
-// layer (interface.*, each key defaulting to the solid's, with plasticity and fracture on, b = 1
-// and the hardening of docs/model.md). Pairs across the layer's faces mix the two materials
+// layer (interface.*, each key defaulting to the solid's, with plasticity and fracture on, b = 1,
+// and the hardening h = 0.3 GPa and yield stress Y0 = 13.56 MPa identified from the paper's
+// pressure facts, docs/results.md). Pairs across the layer's faces mix the two materials
 // (docs/model.md): they are elastic and unbreakable because the blocks are.
 // Boundary groups: the bottom row ("bottom") and the top row ("top"), rigid surfaces bonded to the
 // sample (held in x), Love arm sqrt(3) d / 4.
@@ -19,9 +20,14 @@
 //   (fluid.boundary_top/bottom = "held") keeps the pore pressure its row has at that moment.
 // Readings: shear strain = relative x displacement of the surfaces since stage 2 / L; shear
 // stress tau = (x reaction of top - bottom) / (2 period); normal stress likewise in y
-// (compression positive). Stop: after the first broken pair, tau below run.stop_drop_fraction of
-// its peak, or the layer fractured: 90% of the linked pairs crossing one of its internal row gaps
-// broken (a through-going band; checked every 50 steps) (status ok); run.max_strain (max_strain).
+// (compression positive). Stop: the layer fractured, 90% of the linked pairs crossing one of its
+// internal row gaps broken (a through-going band; checked every 50 steps and once more at a stop)
+// (status ok); after the first broken pair, tau below run.stop_drop_fraction of its peak: ok with
+// the band, drop_without_band without it (not fitted); run.max_strain (max_strain).
+// Records for the paper's facts (docs/results.md, "Verdict rules"): the layer's centre and edge
+// rows and the blocks at the start of stage 2 and at the peak (pore pressure), and the rows'
+// effective mean stress at 0.96 of the peak strain (rows captured on a strain ladder of ratio
+// 1.002; profiles "stage2_start" and "pre_peak").
 #include <memory>
 
 #include "engine/protocol.hpp"
@@ -74,6 +80,7 @@ class ShearProtocol : public Protocol {
   nlohmann::json derived(const Simulation& sim) const override;
   std::uint32_t probe_element() const override { return centre_; }
   void take_profile(const Simulation& sim, ProbeProfile& p) const override;
+  std::vector<ProbeProfile> own_profiles() const override;
 
   int stage() const { return stage_; }
   double shear_stress(const Simulation& sim) const;   // Pa
@@ -82,7 +89,17 @@ class ShearProtocol : public Protocol {
 
  private:
   void start_shear(Simulation& sim);
+  double band_broken_fraction(const Simulation& sim) const;  // the most broken layer row gap
   bool layer_fractured(const Simulation& sim) const;
+  // The layer's rows and the blocks at one moment (pore pressure absolute, mean stress tension
+  // positive).
+  struct Moment {
+    ProbeProfile rows;
+    double blocks_pore_pressure_Pa = 0;
+  };
+  void capture(const Simulation& sim, Moment& m, const char* label) const;
+  const ProbeProfile* pre_peak() const;  // the ladder's capture nearest 0.96 of the peak strain
+  void add_moment(nlohmann::json& o, const Moment& m, const char* tag) const;
 
   Scene scene_;
   ShearParams params_;
@@ -97,7 +114,10 @@ class ShearProtocol : public Protocol {
   std::int64_t stage1_broken_ = 0;  // pairs broken while the normal stress was applied
   std::vector<std::vector<std::uint32_t>> gap_pairs_;  // pairs across each internal layer row gap
   nlohmann::json stage1_ = nlohmann::json::object();  // the state at the end of stage 1
-  double peak_tau_ = 0, normal_at_peak_ = 0;
+  double peak_tau_ = 0, normal_at_peak_ = 0, strain_at_peak_ = 0;
+  Moment stage2_start_, at_peak_;
+  std::vector<ProbeProfile> ladder_;  // row profiles on the strain ladder, from 0.95 of the peak strain
+  double next_capture_strain_ = 0;
 };
 
 }  // namespace hca

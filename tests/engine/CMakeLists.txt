@@ -46,3 +46,10 @@ endif()
 add_test(NAME cli_outside_validity
          COMMAND sh -c "$<TARGET_FILE:hca> run ${PROJECT_SOURCE_DIR}/scenes/uniaxial-dry.toml --set sample.element_size=0.001 --set loading.strain_rate=500 --out \"$(mktemp -d)\" | grep -F 'MPa (outside validity: inertia number 0.818 > 0.045)'")
 set_tests_properties(cli_outside_validity PROPERTIES LABELS "engine;physics")
+# A shear run that stops on a stress drop without band fracture is no strength (issue 25): at
+# h = 0.1 GPa and k = 0 the 48-row-spacing sample (3-row layer, the coarsest that shows it: at 24
+# and 32 spacings with a 2-row layer the band forms) breaks its layer's in-row pairs near 10 %
+# shear strain and the stress drops with no layer row gap broken (about 14 s).
+add_test(NAME shear_drop_without_band
+         COMMAND sh -c "$<TARGET_FILE:hca> run ${PROJECT_SOURCE_DIR}/scenes/shear-undrained.toml --set sample.element_size=0.00024 --set loading.strain_rate=50 --set interface.hardening_modulus=1e8 --set run.max_strain=0.3 --out \"$(mktemp -d)\" | grep -E '^status drop_without_band \\(shear stress fell below 0.7 of its peak without band fracture: at most 0% '")
+set_tests_properties(shear_drop_without_band PROPERTIES LABELS "engine;physics" TIMEOUT 120)

@@ -140,7 +140,10 @@ TEST(Levers, ShearMassScalingAtItsGuard) {
     for (const auto& s : {std::string("scene.kind=shear"), std::string("sample.height=0.01"),
                           std::string("sample.element_size=0.00024"), std::string("fluid.viscosity=1e-3"),
                           set("solid.permeability", k), set("loading.strain_rate", rate),
-                          set("numerics.inertia_strain_rate", inertia_rate)})
+                          set("numerics.inertia_strain_rate", inertia_rate),
+                          // the hardening of the lever's measurement (docs/benchmarks.md), which
+                          // fractures at 0.7 % shear strain (at the default 0.3 GPa: 3.5 %)
+                          std::string("interface.hardening_modulus=2e9")})
       apply_override(p, s, "<test>");
     return resolve_scene(p);
   };

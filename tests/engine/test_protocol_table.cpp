@@ -33,15 +33,21 @@ TEST(Vocabulary, EveryStatusHasOneClassAndTheRunLoopsAreThere) {
   EXPECT_EQ(status_class("pending"), std::nullopt);  // a store's state, not a run's end
   EXPECT_EQ(status_class("running"), std::nullopt);
   // a kind's own statuses come from its row of the table, with their class
-  std::size_t own = 0;
+  std::size_t own = 0, own_failed = 0, own_not_fitted = 0;
   for (const ProtocolSpec& p : protocol_table())
     for (const StatusSpec& s : p.statuses) {
       EXPECT_EQ(status_class(s.name), s.cls) << s.name;
+      EXPECT_NE(s.cls, StatusClass::finished) << s.name << ": only the run loop's ok is a result";
       ++own;
+      own_failed += s.cls == StatusClass::failed;
+      own_not_fitted += s.cls == StatusClass::not_fitted;
     }
   EXPECT_EQ(run_statuses().size(), 8 + own);
-  const auto failed = statuses_of(StatusClass::failed);
-  EXPECT_EQ(failed.size(), 4 + own) << "every kind's own status here is a failure";
+  EXPECT_EQ(statuses_of(StatusClass::failed).size(), 4 + own_failed);
+  EXPECT_EQ(statuses_of(StatusClass::not_fitted).size(), 3 + own_not_fitted);
+  // the shear kind's: a failure in stage 1, and a drop without band fracture (not fitted)
+  EXPECT_EQ(status_class("stage1_failure"), StatusClass::failed);
+  EXPECT_EQ(status_class("drop_without_band"), StatusClass::not_fitted);
 }
 
 TEST(Vocabulary, AKindsKeysAreRefusedInAnotherKindNamingTheOwner) {

@@ -101,11 +101,12 @@ TEST(Shear, DryBrittleLayerFailsWhereEq7Says) {
 
 // Undrained (k = 0), biot rule, b = 1: in the brittle branch the layer reaches sigma_c before it
 // yields, at the continuum limit's shear stress (model.md 11c item 16: 20.8, 21.6 and 22.9 MPa at
-// sigma_N = 2, 5 and 10 MPa), within 2%.
+// sigma_N = 2, 5 and 10 MPa), within 2%. The limit's layer has the base yield stress Y = 21.7 MPa
+// (the identified default, 13.56 MPa, yields first at every sigma_N: no brittle branch).
 TEST(Shear, UndrainedBrittleBranchMatchesTheContinuumLimit) {
   const double sigma_N[] = {2e6, 5e6, 10e6}, continuum[] = {20.8e6, 21.6e6, 22.9e6};
   for (int k = 0; k < 3; ++k) {
-    const Scene s = shear_scene({"loading.normal_stress=" + std::to_string(sigma_N[k])}, true);
+    const Scene s = shear_scene({"loading.normal_stress=" + std::to_string(sigma_N[k]), "interface.yield_stress=21.7e6"}, true);
     ASSERT_TRUE(s.fluid->biot_rule) << "the shear scene's default rule";
     const auto r = run_scene(s);
     ASSERT_EQ(r.status, "ok") << r.message;
@@ -142,14 +143,16 @@ TEST(Shear, BadInputIsRefused) {
 }
 
 // The interface's uniaxial compression diagram (docs/model.md, the choice of its hardening):
-// plane stress, dry, the layer's material as a uniaxial sample. It leaves the elastic line at
-// 0.8 sigma_c (Y0 = 21.7 MPa with beta = 0.57: 56 MPa) and fails at sigma_c after hardening with
-// h = 2 GPa (a plastic shear strain of 0.27%). Measured: 56.3 and 69.8 MPa; tolerance 1%.
-TEST(Shear, InterfaceUniaxialDiagramYieldsAtFourFifthsOfSigmaCAndFailsAtSigmaC) {
+// plane stress, dry, the layer's material as a uniaxial sample. It leaves the elastic line where
+// sigma (1/sqrt(3) - beta/3) = Y0 (the default Y0 = 13.56 MPa with beta = 0.57: 35.0 MPa, 0.5
+// sigma_c) and fails at sigma_c after hardening with the default h = 0.3 GPa (a plastic shear
+// strain of 4.52 %). Measured: yield 35.08 and peak 70.05 MPa (before the identification, Y0 =
+// 21.7 MPa and h = 2 GPa: 56.3 and 69.8 MPa); tolerance 1%.
+TEST(Shear, InterfaceUniaxialDiagramYieldsAtY0AndFailsAtSigmaC) {
   const Material m = ShearParams::of(shear_scene({})).interface;
   auto num = [](double v) { return std::to_string(v); };
   const Scene s = test::scene_of(
-      {"sample.element_size=0.0005", "loading.strain_rate=25", "solid.plasticity=true",
+      {"sample.element_size=0.0005", "loading.strain_rate=25", "solid.plasticity=true", "run.max_strain=0.2",
        "solid.hardening_modulus=" + num(m.hardening_modulus_Pa),
        "solid.yield_stress=" + num(m.yield_stress_Pa),
        "solid.internal_friction=" + num(m.internal_friction), "solid.dilatancy=" + num(m.dilatancy)});
@@ -165,9 +168,10 @@ TEST(Shear, InterfaceUniaxialDiagramYieldsAtFourFifthsOfSigmaCAndFailsAtSigmaC) 
       break;
     }
   const double peak = r.outcomes["strength_Pa"].get<double>(), sc = m.compressive_strength_Pa;
-  std::printf("interface diagram: yield %.2f MPa (0.8 sigma_c = %.1f), peak %.2f MPa\n", yield / 1e6,
-              0.8 * sc / 1e6, peak / 1e6);
-  EXPECT_NEAR(yield / (0.8 * sc), 1.0, 0.01);
+  std::printf("interface diagram: yield %.2f MPa (Y0 / (1/sqrt(3) - beta/3) = %.2f), peak %.2f MPa\n",
+              yield / 1e6, m.yield_stress_Pa / (1 / std::sqrt(3.0) - m.internal_friction / 3) / 1e6, peak / 1e6);
+  const double yield_expected = m.yield_stress_Pa / (1 / std::sqrt(3.0) - m.internal_friction / 3);
+  EXPECT_NEAR(yield / yield_expected, 1.0, 0.01);
   EXPECT_NEAR(peak / sc, 1.0, 0.01);
 }
 

@@ -6,26 +6,27 @@ every run 'ok'), then `hca report` on the store must exit 0 and write report.md 
 beside it, report.json's "sections" naming fig4, fig5 or fig7. The figures' data are then checked
 from the store, independently of the report:
 
-  * Fig. 4 (tau_c against sigma_N, k = 0): a two-segment least-squares fit (every split with at
-    least 2 points a side, the lowest SSE) finds a brittle and a plastic branch; the plastic one is
-    more than twice as steep as the brittle one, the brittle one rises, and tau_c rises strictly
-    along the plastic branch;
+  * Fig. 4 (tau_c against sigma_N, k = 0): tau_c rises strictly with sigma_N along one concave
+    branch (every slope between neighbouring points below the one before it: the identified
+    interface yields before it fails at every sigma_N); the hinge fit is printed;
   * Fig. 5a (tau_c against A' at sigma_N = 41.7 MPa, 50 and 12.5 1/s; the undrained = 1 rows, the
     k = 0 limit, are not on the curve): either an interior minimum of the rate-averaged curve
     deeper than three times the spread between the two rates at equal A', or none, and then tau_c
     at the smallest A' below that at the largest by more than three times the spread (the monotone
     fall of the continuum limit as A' decreases, model.md 11c item 18);
-  * Fig. 5b: at the peak, the layer's pore pressure (the profile 'peak' averaged over the layer's
-    rows, and the outcome pore_pressure_centre_at_peak_Pa) is lower at the largest A' than at the
-    smallest (50 1/s). The outcome layer_pore_pressure_Pa is the layer's at the end of stage 1
-    (the pre-load, before shear: 16.58 MPa at every A'), so it is printed, not compared;
+  * Fig. 5b: at the peak, the layer's pore pressure (the profile 'peak' over the layer's rows, taken
+    from the run's derived layout, and the outcome pore_pressure_centre_at_peak_Pa) is lower at the
+    largest A' than at the smallest (50 1/s). The outcome layer_pore_pressure_Pa is the layer's at
+    the end of stage 1 (the pre-load, before shear: 16.58 MPa at every A'), so it is printed, not
+    compared;
+  * the fact table: F1 recomputed from the store agrees with the report's verdict;
   * Fig. 7 (tau_c / tau_c(k = 0) for sigma_N = 20, 41.7, 65 MPa): the normal stresses differ at
     the smallest A' by more than three times the rate spread (the 41.7 MPa curve at 12.5 against
     50 1/s, from fig5-quick, whose runs at A' = 2 MPa and k = 0 are the same scenes), and agree
     within 5 % at A' = 1e5 MPa.
 
 Development aid: HCA_SHEAR_SKIP_REPORT=1 skips the `hca report` step (for a run while the report's
-shear sections are not written yet); by default it runs. The stores take about 45 s on 2 cores.
+shear sections are not written yet); by default it runs. The stores take about 80 s on 2 cores.
 
 Run by ctest (tests/study/CMakeLists.txt) with HCA_BIN = the hca binary.
 """
@@ -39,8 +40,9 @@ from study_util import ROOT, check, finish, run, workdir
 STUDIES = {"fig4-quick": "fig4", "fig5-quick": "fig5", "fig7-quick": "fig7"}
 SKIP_REPORT = os.environ.get("HCA_SHEAR_SKIP_REPORT", "") not in ("", "0")
 
-# The rate collapse at equal A' (the gtest it replaces asked 1 % at A' = 200 MPa; measured here
-# 0.56-0.96 % over A' = 2 MPa ... 2e5 MPa, the largest at 2e5 MPa).
+# The rate collapse at equal A' (the gtest it replaces asked 1 % at A' = 200 MPa; measured at the
+# former h = 2 GPa, 48 row spacings: 0.56-0.96 %; at the identified interface, 32 row spacings:
+# tau_c 0.06-0.08 % from A' = 20 MPa up, the first failure 0.07 % or less).
 RATE_COLLAPSE = 0.012
 # The issue's criteria: a Fig. 5a minimum is real when it is "deeper than three times the spread
 # between the two rates at equal A'"; the same factor of 3 over the rate spread (the noise floor of
@@ -52,13 +54,9 @@ FIG7_AGREE = 0.05
 # rates happen to agree to the last digit (1e-4 of the normalised tau_c, well below the ~0.2 %
 # scatter of the peak between rates, docs/model.md "Rate").
 SPREAD_FLOOR = 1e-4
-# Fig. 4: the plastic branch must be clearly steeper than the brittle one, not merely steeper: a
-# factor 2 (measured in fig4-quick: 0.27 on the brittle branch, 0.88 on the plastic, ratio 3.3).
-FIG4_SLOPE_RATIO = 2.0
-# Fig. 5b: the layer's rows, |y - centre| < 0.4 mm: the 3 centre rows at 48 row spacings (row
-# spacing 0.208 mm, so the next rows at 0.416 mm are outside).
-LAYER_HALF = 0.0004
-LAYER_ROWS = 3
+# Fig. 5b: the layer's rows, from each run's derived layout: 2 of the 33 rows at 32 row spacings.
+LAYER_ROWS = 2
+ROWS = 33
 
 
 def results(db):
@@ -84,6 +82,15 @@ def profile(db, run_id, label):
                       "ORDER BY position", (run_id, label)).fetchall()
     con.close()
     return out
+
+
+def layer_rows(db, run_id):
+    """(first row, rows) of the run's layer from its derived layout (runs.derived)."""
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    (d,) = con.execute("SELECT derived FROM runs WHERE run_id = ?", (run_id,)).fetchone()
+    con.close()
+    d = json.loads(d)
+    return d["interface_first_row"], d["interface_rows"]
 
 
 def line_fit(xs, ys):
@@ -135,16 +142,17 @@ def fig4(rs):
     for x, y in pts:
         print(f"      sigma_N {x / 1e6:6.1f} MPa  tau_c {y / 1e6:7.3f} MPa")
     k, lo, hi = hinge(xs, ys)
-    cross = (hi[1] - lo[1]) / (lo[0] - hi[0]) if lo[0] != hi[0] else float("nan")
-    print(f"      hinge: split between sigma_N {xs[k - 1] / 1e6:g} and {xs[k] / 1e6:g} MPa (lines cross at "
-          f"{cross / 1e6:.2f} MPa); slope brittle {lo[0]:.4f}, plastic {hi[0]:.4f} "
-          f"(ratio {hi[0] / lo[0] if lo[0] else float('inf'):.2f}); SSE {(lo[2] + hi[2]) / 1e12:.4g} MPa^2")
-    check(lo[0] > 0, f"fig4: tau_c rises along the brittle branch (slope {lo[0]:.4f})")
-    check(hi[0] > FIG4_SLOPE_RATIO * lo[0], f"fig4: the plastic branch's slope {hi[0]:.4f} > {FIG4_SLOPE_RATIO:g} x "
-          f"the brittle one's {lo[0]:.4f}")
-    up = ys[k:]
-    check(all(b > a for a, b in zip(up, up[1:])), "fig4: tau_c strictly increasing along the plastic branch: "
-          + ", ".join(f"{y / 1e6:.3f}" for y in up) + " MPa")
+    print(f"      hinge: split between sigma_N {xs[k - 1] / 1e6:g} and {xs[k] / 1e6:g} MPa; slope below {lo[0]:.4f}, "
+          f"above {hi[0]:.4f} (ratio {hi[0] / lo[0] if lo[0] else float('inf'):.2f})")
+    # At the identified interface (h = 0.3 GPa, Y0 = 13.56 MPa) the layer yields before it fails at
+    # every sigma_N: one plastic branch, concave (measured here: slopes 3.62, 3.04, 2.57, 2.10, 1.60
+    # from 2 to 80 MPa), the shape of the paper's eq. 14 with q < 1. (At the former h = 2 GPa there
+    # were two branches, the plastic one 3.3 times steeper, which the test asked for then.)
+    slopes = [(y1 - y0) / (x1 - x0) for x0, y0, x1, y1 in zip(xs, ys, xs[1:], ys[1:])]
+    check(all(s > 0 for s in slopes), "fig4: tau_c rises strictly with sigma_N: slopes "
+          + ", ".join(f"{s:.3f}" for s in slopes))
+    check(all(b < a for a, b in zip(slopes, slopes[1:])), "fig4: one concave branch (every slope below the one "
+          "before it)")
 
 
 def fig5(db, rs):
@@ -166,19 +174,29 @@ def fig5(db, rs):
     if not check(all((rt, a) in curve for rt in rates for a in a_vals) and len(a_vals) >= 3,
                  f"fig5: both rates at each of {len(a_vals)} values of A' (at least 3)"):
         return
-    # 5a: the spread between rates at equal A', and the rate-averaged curve
-    spreads = {}
+    # 5a: the spread between rates at equal A', and the rate-averaged curve. At A' = 2 MPa (the
+    # smallest) the two rates part after the first failure: at 50 1/s the band runs through the
+    # 2-row layer's one row gap at the first broken pair (tau_c 168.2 MPa), at 12.5 1/s it arrests
+    # and tau_c climbs to 188.2 MPa (11 %), while the first failure agrees (168.14 against 168.02
+    # MPa). At 96 row spacings (a 5-row layer) tau_c collapses there too (131.84 against 131.81 MPa):
+    # a parting of the coarse 2-row layer. So the first failure is checked at every A', tau_c from
+    # the second A' up, and the noise floor is tau_c's spread there.
+    spreads, ff_spreads = {}, {}
     for a in a_vals:
         t50, t12 = curve[(50.0, a)]["strength_Pa"], curve[(12.5, a)]["strength_Pa"]
         spreads[a] = abs(t50 - t12) / ((t50 + t12) / 2)
-    spread = max(spreads.values())
+        f50, f12 = curve[(50.0, a)]["first_failure_stress_Pa"], curve[(12.5, a)]["first_failure_stress_Pa"]
+        ff_spreads[a] = abs(f50 - f12) / ((f50 + f12) / 2)
+    spread = max(spreads[a] for a in a_vals[1:])
     print("      rate spread |tau(50) - tau(12.5)| / mean: " + ", ".join(
-        f"{100 * s:.3f} %" for s in spreads.values()) + f"; max {100 * spread:.3f} %")
-    # The rate enters through A' alone (paper sec. 4): two rates 4x apart at equal A' give tau_c within
-    # RATE_COLLAPSE (measured 0.56-0.96 % at this resolution: a steady ~1 % bias of 50 1/s that the
-    # undrained k = 0 runs show too, docs/results.md).
-    check(spread < RATE_COLLAPSE, f"fig5a: tau_c at 50 and 12.5 1/s agree at every A' within "
-          f"{100 * RATE_COLLAPSE:g} % (max {100 * spread:.3f} %)")
+        f"{100 * s:.3f} %" for s in spreads.values()) + f"; max from the second A' {100 * spread:.3f} %")
+    print("      first failure's rate spread: " + ", ".join(f"{100 * s:.3f} %" for s in ff_spreads.values()))
+    # The rate enters through A' alone (paper sec. 4): two rates 4x apart at equal A' give the first
+    # failure within RATE_COLLAPSE at every A', and tau_c from the second A' up.
+    check(max(ff_spreads.values()) < RATE_COLLAPSE, f"fig5a: the first failure at 50 and 12.5 1/s agrees at every "
+          f"A' within {100 * RATE_COLLAPSE:g} % (max {100 * max(ff_spreads.values()):.3f} %)")
+    check(spread < RATE_COLLAPSE, f"fig5a: tau_c at 50 and 12.5 1/s agrees from A' = {a_vals[1] / 1e6:g} MPa up "
+          f"within {100 * RATE_COLLAPSE:g} % (max {100 * spread:.3f} %)")
     mean = [sum(curve[(rt, a)]["strength_Pa"] for rt in rates) / len(rates) for a in a_vals]
     best = None
     for i in range(1, len(mean) - 1):
@@ -204,11 +222,10 @@ def fig5(db, rs):
         prof = profile(db, r["run_id"], "peak")
         if not check(prof, f"fig5b: run at A' = {a / 1e6:g} MPa has the profile 'peak'"):
             return
-        ys = [p[0] for p in prof]
-        centre = (min(ys) + max(ys)) / 2
-        inside = [p[1] for p in prof if abs(p[0] - centre) < LAYER_HALF]
-        check(len(inside) == LAYER_ROWS, f"fig5b: {len(inside)} profile rows within {LAYER_HALF * 1e3:g} mm of "
-              f"the centre y = {centre * 1e3:.3f} mm (the layer's {LAYER_ROWS})")
+        first, n = layer_rows(db, r["run_id"])
+        inside = [p[1] for p in prof[first:first + n]]  # the profile's rows by position are the lattice's rows
+        check(len(inside) == LAYER_ROWS and len(prof) == ROWS, f"fig5b: the layer's {len(inside)} rows of "
+              f"{len(prof)} (the run's derived layout: rows {first}-{first + n - 1}; expected {LAYER_ROWS} of {ROWS})")
         layer[a] = (sum(inside) / len(inside) if inside else float("nan"), r["pore_pressure_centre_at_peak_Pa"])
         print(f"      A' {a / 1e6:9.4g} MPa, 50 1/s, at the peak: layer pore pressure from the profile "
               f"{layer[a][0] / 1e6:.3f} MPa, outcome pore_pressure_centre_at_peak_Pa {layer[a][1] / 1e6:.3f} MPa "
@@ -253,7 +270,7 @@ def fig7(rs, rs5):
     check(abs(norm5[(41.7e6, 50.0, a_vals[0])] - norm[(41.7e6, 50.0, a_vals[0])]) < 1e-12,
           "fig7: fig5-quick's 41.7 MPa, 50 1/s point at the smallest A' is fig7-quick's (same scene)")
     spreads = [abs(norm5[(41.7e6, 50.0, a)] - norm5[(41.7e6, 12.5, a)]) for a in a5]
-    spread = max(spreads)
+    spread = max(spreads[1:])  # from the second A' up (fig5 above: tau_c parts with the rate at the smallest)
     floor = max(spread, SPREAD_FLOOR)
     print("      rate spread at 41.7 MPa |norm(50) - norm(12.5)| (fig5-quick): " + ", ".join(
         f"A' {a / 1e6:g} MPa: {s:.5f}" for a, s in zip(a5, spreads)) + f"; max {spread:.5f}")
@@ -268,11 +285,33 @@ def fig7(rs, rs5):
               f"(max/min - 1 = {100 * agree:.3f} %)")
 
 
+def fact_f1(work, rs):
+    """One verdict of the fact table (docs/results.md, "Verdict rules") recomputed from the store:
+    F1 holds when at every k = 0 run at sigma_N = 41.7 MPa (waterproof surfaces) the layer centre's
+    pore pressure at the peak is at most report.json's `zero` threshold (5 %, unless the noise
+    measure widened it) of its stage-2 start. The report's verdict must be the same."""
+    if SKIP_REPORT:
+        return
+    rep = json.load(open(os.path.join(work, "fig5-quick", "report.json")))
+    facts = rep.get("facts", {})
+    settings = facts.get("settings", {})
+    if not check(len(settings) == 1 and "thresholds" in facts, f"fig5: the fact table has one setting ({list(settings)})"):
+        return
+    said = next(iter(settings.values()))["facts"]["F1"]["verdict"]
+    zero = facts["thresholds"]["zero"]
+    k0 = [r for r in rs if r["undrained"]]
+    ratios = [r["layer_centre_pore_pressure_at_peak_Pa"] / r["layer_centre_pore_pressure_stage2_start_Pa"] for r in k0]
+    ours = "holds" if k0 and all(q <= zero for q in ratios) else "fails"
+    check(said == ours, f"fig5: F1 from the store ({', '.join(f'{100 * q:.2f} %' for q in ratios)} of the stage-2 start, "
+          f"threshold {100 * zero:.3g} %): {ours}; the report says {said}")
+
+
 def main():
     work = workdir("shear-quick")
     stores = {s: sweep_and_report(work, s) for s in STUDIES}
     fig4(stores["fig4-quick"][1])
     fig5(*stores["fig5-quick"])
+    fact_f1(work, stores["fig5-quick"][1])
     fig7(stores["fig7-quick"][1], stores["fig5-quick"][1])
     finish(work)
 

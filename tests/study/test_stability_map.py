@@ -11,7 +11,8 @@ W/d 8-12 and 10-100 1/s, x both scenes x both pore-volume rules x both closures)
   * findings F1 and F2 of docs/stability.md (fixed): the shear run whose layer breaks while it is
     pressed in stage 1 (shear, plane stress, "stress" rule, layer b = 1) ends with the named
     failure `stage1_failure`, and its plane-strain twin, whose pressure updates lose their root,
-    with `fluid_unconverged`: the quick design holds one of each;
+    with `fluid_unconverged`: the quick design holds at least one of each (at the identified layer,
+    two stage-1 failures: the biot-rule twin in plane stress breaks while pressed too);
   * the classifier itself tells a garbage `ok` from a good one: synthetic rows out of each bound,
     with a NaN strength or with a counted event are not classified `ok`.
 
@@ -117,8 +118,10 @@ def main():
             check(c == "ok" or c.startswith("stop:") or c.startswith("fail:"),
                   f"point {r['point']} run {r['run_id']} ({r['scene.kind']}, {r['scene.plane']}, "
                   f"{r['fluid.pore_volume_rule']}) is {c} {why}".rstrip())
-        check(named == {"stage1_failure": 1, "fluid_unconverged": 1},
-              f"one run of each fixed finding ends with its named failure ({named})")
+        # at least one each: at the identified layer (hca-model-4, Y0 = 13.56 MPa) the biot-rule twin
+        # of finding F1's point in plane stress (point 22) breaks while it is pressed too
+        check(named["stage1_failure"] >= 1 and named["fluid_unconverged"] >= 1,
+              f"each fixed finding's run ends with its named failure ({named})")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     if failures:

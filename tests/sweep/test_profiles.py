@@ -1,6 +1,6 @@
 """Profiles in the store: a sweep of the shear scene stores each finished run's probe profiles
 (pore pressure and mean stress averaged over each row, against y) in the `profiles` table, at
-the requested strains and at the peak, so that Fig. 5b/6-type figures can be drawn from the store
+the requested strains, at the peak, at the start of stage 2 and at 0.96 of the peak strain, so that Fig. 5b/6-type figures can be drawn from the store
 alone; merged shards keep them."""
 import os
 
@@ -22,7 +22,8 @@ assert len(runs) == 2 and all(s == "ok" for _, s in runs), runs
 rows = T.query(db, "SELECT run_id, label, COUNT(*), MIN(coordinate), MAX(coordinate), "
                    "MIN(position), MAX(position) FROM profiles GROUP BY run_id, label ORDER BY run_id, label")
 labels = sorted({r[1] for r in rows})
-assert labels == ["peak", "strain_0.001", "strain_0.002"], labels
+# the shear kind's own profiles too: the start of stage 2 and 0.96 of the peak strain
+assert labels == ["peak", "pre_peak", "stage2_start", "strain_0.001", "strain_0.002"], labels
 for run_id, label, n, c0, c1, y0, y1 in rows:
     assert n == 23 and c0 == c1 == "y_m", (label, n, c0)  # one value per row, against y
     assert 0 <= y0 < y1 <= 0.01

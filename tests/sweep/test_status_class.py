@@ -1,11 +1,12 @@
 """A run's status is read by its class (engine/protocol.hpp: finished, not_fitted, failed), which the
 store keeps beside it (runs.status_class, schema 4):
-* a store of schema 3 (the committed results/fig5-resolution store) is migrated by the first
-  writer, and every stored run gets the class of its status; the results view shows it last;
+* a store of schema 3 is migrated by the first writer, and every stored run gets the class of its
+  status; the results view shows it last;
 * a fresh sweep records the class of each run it finishes: ok -> finished, a run stopped at
   run.max_strain -> not_fitted, a run whose set-up fails (error: explicit filtration past its
   sub-step limit) -> failed, and `--rerun-failed` reruns exactly the failed class;
-* a merge of a schema-3 input fills the class of the runs it takes from it."""
+* a merge of a schema-3 input (the committed results/fig5-resolution store) fills the class of the
+  runs it takes from it."""
 import os
 import shutil
 import sqlite3
@@ -17,7 +18,7 @@ work = T.workdir("status-class")
 failures = 0
 CLASS = {"ok": "finished", "max_strain": "not_fitted", "max_time": "not_fitted", "max_steps": "not_fitted",
          "timeout": "failed", "unstable": "failed", "error": "failed", "fluid_unconverged": "failed",
-         "stage1_failure": "failed"}
+         "stage1_failure": "failed", "drop_without_band": "not_fitted"}
 
 
 def expect(cond, what):
@@ -33,19 +34,9 @@ def columns(db, table):
     return cols
 
 
-# ---- migration of a committed schema-3 store by a writer (a sweep with nothing to run) ----
 old = os.path.join(T.ROOT, "results", "fig5-resolution", "study.sqlite")
-db = os.path.join(work, "old", "study.sqlite")
-os.makedirs(os.path.dirname(db))
-shutil.copy(old, db)
-expect(T.query(db, "PRAGMA user_version")[0][0] == 3 and "status_class" not in columns(db, "runs"),
+expect(T.query(old, "PRAGMA user_version")[0][0] == 3 and "status_class" not in columns(old, "runs"),
        "the committed store is schema 3, without status_class")
-p = T.hca("sweep", os.path.join(T.ROOT, "studies", "fig5-resolution.toml"), "--db", db, "-q", cwd=work, check=False)
-expect(p.returncode == 0, f"a sweep with nothing to run migrates it (exit {p.returncode}: {p.stderr[-300:]})")
-rows = T.query(db, "SELECT status, status_class FROM runs")
-expect(T.query(db, "PRAGMA user_version")[0][0] == 4 and len(rows) == 5, f"schema 4, {len(rows)} runs")
-expect(all(c == CLASS.get(s) for s, c in rows), f"every run has its status's class: {sorted(set(rows))}")
-expect(columns(db, "results")[-1] == "status_class", "the results view shows status_class last")
 
 # ---- a fresh sweep: finished, not_fitted and failed ----
 with open(os.path.join(T.DATA, "tiny-scene.toml")) as f:
@@ -77,7 +68,29 @@ after = T.query(sdb, "SELECT run_id, status_class, session FROM runs")
 rerun = sorted(c for r, c, n in after if n != before[r])  # a rerun run carries the new session
 expect(rerun == ["failed", "failed"], f"--rerun-failed reran the failed class only: {rerun}")
 
-# ---- a merge of a schema-3 input ----
+# ---- migration of a schema-3 store by a writer (a sweep with nothing to run) ----
+# The committed schema-3 store is of an older model version, whose design a sweep refuses (run ids
+# hash the model version): the schema-3 store here is the fresh one above with what schema 4 added
+# taken away (runs.status_class and runs.derived; a results view without status_class).
+db = os.path.join(work, "old", "study.sqlite")
+os.makedirs(os.path.dirname(db))
+shutil.copy(sdb, db)
+con = sqlite3.connect(db)
+con.executescript("""DROP VIEW results;
+ALTER TABLE runs DROP COLUMN status_class;
+ALTER TABLE runs DROP COLUMN derived;
+CREATE VIEW results AS SELECT p.idx AS point, r.run_id AS run_id, r.status AS status FROM points p JOIN runs r USING (run_id);
+PRAGMA user_version = 3;""")
+con.close()
+expect("status_class" not in columns(db, "runs"), "the store is schema 3, without status_class")
+p = T.hca("sweep", study, "--db", db, "-q", cwd=work, check=False)
+expect(p.returncode == 0, f"a sweep with nothing to run migrates it (exit {p.returncode}: {p.stderr[-300:]})")
+rows = T.query(db, "SELECT status, status_class FROM runs")
+expect(T.query(db, "PRAGMA user_version")[0][0] == 4 and len(rows) == 4, f"schema 4, {len(rows)} runs")
+expect(all(c == CLASS.get(s) for s, c in rows), f"every run has its status's class: {sorted(set(rows))}")
+expect(columns(db, "results")[-1] == "status_class", "the results view shows status_class last")
+
+# ---- a merge of a schema-3 input (the committed store) ----
 shard = os.path.join(work, "shard", "study.sqlite")
 os.makedirs(os.path.dirname(shard))
 shutil.copy(old, shard)
