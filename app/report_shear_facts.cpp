@@ -211,8 +211,9 @@ void facts_write(ReportContext& c) {
         if (status == "ok") s.band_runs += n;
         else left += fmt::format("{}{} {}", left.empty() ? "" : ", ", n, status);
       }
-    c.md << fmt::format("### h = {:g} GPa, Y0 = {:g} MPa\n\n{} runs, {} in band fracture{}.\n\n", k.h_Pa / 1e9, k.yield_Pa / 1e6,
-                        s.runs, s.band_runs, left.empty() ? "" : " (left out: " + left + ")");
+    c.md << fmt::format("### h = {:g} GPa, Y0 = {:g} MPa\n\n{} run{}, {} in band fracture{}.\n\n", k.h_Pa / 1e9,
+                        k.yield_Pa / 1e6, s.runs, s.runs == 1 ? "" : "s", s.band_runs,
+                        left.empty() ? "" : " (left out: " + left + ")");
     std::vector<facts::Verdict> shown = s.facts;
     if (by.size() == 1)
       for (auto& f : facts::strength_facts(strength, t)) shown.push_back(f);
