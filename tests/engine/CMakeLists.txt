@@ -49,7 +49,9 @@ set_tests_properties(cli_outside_validity PROPERTIES LABELS "engine;physics")
 # A shear run that stops on a stress drop without band fracture is no strength (issue 25): at
 # h = 0.1 GPa and k = 0 the 48-row-spacing sample (3-row layer, the coarsest that shows it: at 24
 # and 32 spacings with a 2-row layer the band forms) breaks its layer's in-row pairs near 10 %
-# shear strain and the stress drops with no layer row gap broken (about 14 s).
+# shear strain and the stress drops with no layer row gap broken. At 100 1/s (7 s; outside the
+# quasi-static limit, which the printed line says) as at 50 1/s (14 s): the same stop, 245.55
+# against 245.42 MPa.
 add_test(NAME shear_drop_without_band
-         COMMAND sh -c "$<TARGET_FILE:hca> run ${PROJECT_SOURCE_DIR}/scenes/shear-undrained.toml --set sample.element_size=0.00024 --set loading.strain_rate=50 --set interface.hardening_modulus=1e8 --set run.max_strain=0.3 --out \"$(mktemp -d)\" | grep -E '^status drop_without_band \\(shear stress fell below 0.7 of its peak without band fracture: at most 0% '")
+         COMMAND sh -c "$<TARGET_FILE:hca> run ${PROJECT_SOURCE_DIR}/scenes/shear-undrained.toml --set sample.element_size=0.00024 --set loading.strain_rate=100 --set interface.hardening_modulus=1e8 --set interface.yield_stress=21.7e6 --set run.max_strain=0.3 --out \"$(mktemp -d)\" | grep -E '^status drop_without_band \\(shear stress fell below 0.7 of its peak without band fracture: at most 0% '")
 set_tests_properties(shear_drop_without_band PROPERTIES LABELS "engine;physics" TIMEOUT 120)
