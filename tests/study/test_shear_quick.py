@@ -9,7 +9,7 @@ from the store, independently of the report:
   * Fig. 4 (tau_c against sigma_N, k = 0): tau_c rises strictly with sigma_N along one concave
     branch (every slope between neighbouring points below the one before it: the identified
     interface yields before it fails at every sigma_N); the hinge fit is printed;
-  * Fig. 5a (tau_c against A' at sigma_N = 41.7 MPa, 50 and 12.5 1/s; the undrained = 1 rows, the
+  * Fig. 5a (tau_c against A' at sigma_N = 41.7 MPa, 50 and 25 1/s; the undrained = 1 rows, the
     k = 0 limit, are not on the curve): either an interior minimum of the rate-averaged curve
     deeper than three times the spread between the two rates at equal A', or none, and then tau_c
     at the smallest A' below that at the largest by more than three times the spread (the monotone
@@ -21,7 +21,7 @@ from the store, independently of the report:
     compared;
   * the fact table: F1 recomputed from the store agrees with the report's verdict;
   * Fig. 7 (tau_c / tau_c(k = 0) for sigma_N = 20, 41.7, 65 MPa): the normal stresses differ at
-    the smallest A' by more than three times the rate spread (the 41.7 MPa curve at 12.5 against
+    the smallest A' by more than three times the rate spread (the 41.7 MPa curve at 25 against
     50 1/s, from fig5-quick, whose runs at A' = 2 MPa and k = 0 are the same scenes), and agree
     within 5 % at A' = 1e5 MPa.
 
@@ -41,8 +41,8 @@ STUDIES = {"fig4-quick": "fig4", "fig5-quick": "fig5", "fig7-quick": "fig7"}
 SKIP_REPORT = os.environ.get("HCA_SHEAR_SKIP_REPORT", "") not in ("", "0")
 
 # The rate collapse at equal A' (the gtest it replaces asked 1 % at A' = 200 MPa; measured at the
-# former h = 2 GPa, 48 row spacings: 0.56-0.96 %; at the identified interface, 32 row spacings:
-# tau_c 0.06-0.08 % from A' = 20 MPa up, the first failure 0.07 % or less).
+# former h = 2 GPa, 48 row spacings, 50 against 12.5 1/s: 0.56-0.96 %; at the identified interface,
+# 32 row spacings, 50 against 25 1/s: tau_c 0.03-0.05 %, the first failure 0.03-0.05 %).
 RATE_COLLAPSE = 0.012
 # The issue's criteria: a Fig. 5a minimum is real when it is "deeper than three times the spread
 # between the two rates at equal A'"; the same factor of 3 over the rate spread (the noise floor of
@@ -54,6 +54,9 @@ FIG7_AGREE = 0.05
 # rates happen to agree to the last digit (1e-4 of the normalised tau_c, well below the ~0.2 %
 # scatter of the peak between rates, docs/model.md "Rate").
 SPREAD_FLOOR = 1e-4
+# The second rate of fig5-quick: 25 1/s, two times slower (fig5-full has 12.5 1/s, four times): at
+# the identified layer a 12.5 1/s run costs 4x a 50 1/s one, which took the test over CI's budget.
+SLOW = 25.0
 # Fig. 5b: the layer's rows, from each run's derived layout: 2 of the 33 rows at 32 row spacings.
 LAYER_ROWS = 2
 ROWS = 33
@@ -161,7 +164,7 @@ def fig5(db, rs):
     if "loading.normal_stress" in rs[0]:
         rs = [r for r in rs if abs(r["loading.normal_stress"] - 41.7e6) < 1.0]
     rates = sorted({r["loading.strain_rate"] for r in rs}, reverse=True)
-    check(rates == [50.0, 12.5], f"fig5: the rates are 50 and 12.5 1/s ({rates})")
+    check(rates == [50.0, SLOW], f"fig5: the rates are 50 and {SLOW:g} 1/s ({rates})")
     curve = {(r["loading.strain_rate"], r["a_shear"]): r for r in rs if not r["undrained"]}
     und = {r["loading.strain_rate"]: r for r in rs if r["undrained"]}
     a_vals = sorted({a for _, a in curve})
@@ -174,29 +177,27 @@ def fig5(db, rs):
     if not check(all((rt, a) in curve for rt in rates for a in a_vals) and len(a_vals) >= 3,
                  f"fig5: both rates at each of {len(a_vals)} values of A' (at least 3)"):
         return
-    # 5a: the spread between rates at equal A', and the rate-averaged curve. At A' = 2 MPa (the
-    # smallest) the two rates part after the first failure: at 50 1/s the band runs through the
-    # 2-row layer's one row gap at the first broken pair (tau_c 168.2 MPa), at 12.5 1/s it arrests
-    # and tau_c climbs to 188.2 MPa (11 %), while the first failure agrees (168.14 against 168.02
-    # MPa). At 96 row spacings (a 5-row layer) tau_c collapses there too (131.84 against 131.81 MPa):
-    # a parting of the coarse 2-row layer. So the first failure is checked at every A', tau_c from
-    # the second A' up, and the noise floor is tau_c's spread there.
+    # 5a: the spread between rates at equal A', and the rate-averaged curve; the first failure's
+    # too. (At 12.5 1/s the two rates parted at A' = 2 MPa on this coarse 2-row layer: the band ran
+    # through at the first broken pair at 50 1/s, tau_c 168.2 MPa, and arrested at 12.5 1/s, 188.2
+    # MPa, the first failures equal; at 96 row spacings they agree, 131.84 and 131.81 MPa; at 25 1/s
+    # here too.)
     spreads, ff_spreads = {}, {}
     for a in a_vals:
-        t50, t12 = curve[(50.0, a)]["strength_Pa"], curve[(12.5, a)]["strength_Pa"]
+        t50, t12 = curve[(50.0, a)]["strength_Pa"], curve[(SLOW, a)]["strength_Pa"]
         spreads[a] = abs(t50 - t12) / ((t50 + t12) / 2)
-        f50, f12 = curve[(50.0, a)]["first_failure_stress_Pa"], curve[(12.5, a)]["first_failure_stress_Pa"]
+        f50, f12 = curve[(50.0, a)]["first_failure_stress_Pa"], curve[(SLOW, a)]["first_failure_stress_Pa"]
         ff_spreads[a] = abs(f50 - f12) / ((f50 + f12) / 2)
-    spread = max(spreads[a] for a in a_vals[1:])
-    print("      rate spread |tau(50) - tau(12.5)| / mean: " + ", ".join(
-        f"{100 * s:.3f} %" for s in spreads.values()) + f"; max from the second A' {100 * spread:.3f} %")
+    spread = max(spreads.values())
+    print(f"      rate spread |tau(50) - tau({SLOW:g})| / mean: " + ", ".join(
+        f"{100 * s:.3f} %" for s in spreads.values()) + f"; max {100 * spread:.3f} %")
     print("      first failure's rate spread: " + ", ".join(f"{100 * s:.3f} %" for s in ff_spreads.values()))
-    # The rate enters through A' alone (paper sec. 4): two rates 4x apart at equal A' give the first
-    # failure within RATE_COLLAPSE at every A', and tau_c from the second A' up.
-    check(max(ff_spreads.values()) < RATE_COLLAPSE, f"fig5a: the first failure at 50 and 12.5 1/s agrees at every "
+    # The rate enters through A' alone (paper sec. 4): two rates at equal A' give tau_c and the first
+    # failure within RATE_COLLAPSE at every A'.
+    check(max(ff_spreads.values()) < RATE_COLLAPSE, f"fig5a: the first failure at 50 and {SLOW:g} 1/s agrees at every "
           f"A' within {100 * RATE_COLLAPSE:g} % (max {100 * max(ff_spreads.values()):.3f} %)")
-    check(spread < RATE_COLLAPSE, f"fig5a: tau_c at 50 and 12.5 1/s agrees from A' = {a_vals[1] / 1e6:g} MPa up "
-          f"within {100 * RATE_COLLAPSE:g} % (max {100 * spread:.3f} %)")
+    check(spread < RATE_COLLAPSE, f"fig5a: tau_c at 50 and {SLOW:g} 1/s agrees at every A' within "
+          f"{100 * RATE_COLLAPSE:g} % (max {100 * spread:.3f} %)")
     mean = [sum(curve[(rt, a)]["strength_Pa"] for rt in rates) / len(rates) for a in a_vals]
     best = None
     for i in range(1, len(mean) - 1):
@@ -261,18 +262,18 @@ def fig7(rs, rs5):
     if not check(curves == want and all(c + (a,) in norm for c in curves for a in a_vals) and len(a_vals) >= 2,
                  f"fig7: the 3 curves {want} at each A' {a_vals}"):
         return
-    # The noise floor: the 41.7 MPa curve at 12.5 against 50 1/s, normalised the same way, from
+    # The noise floor: the 41.7 MPa curve at 25 against 50 1/s, normalised the same way, from
     # fig5-quick (its runs at A' = 2 MPa and k = 0 are fig7-quick's scenes at the two rates).
     _, norm5 = normalised(rs5)
-    a5 = sorted({k[2] for k in norm5 if (41.7e6, 12.5, k[2]) in norm5 and (41.7e6, 50.0, k[2]) in norm5})
+    a5 = sorted({k[2] for k in norm5 if (41.7e6, SLOW, k[2]) in norm5 and (41.7e6, 50.0, k[2]) in norm5})
     if not check(a_vals[0] in a5, f"fig7: fig5-quick has both rates at A' = {a_vals[0] / 1e6:g} MPa (the noise floor)"):
         return
     check(abs(norm5[(41.7e6, 50.0, a_vals[0])] - norm[(41.7e6, 50.0, a_vals[0])]) < 1e-12,
           "fig7: fig5-quick's 41.7 MPa, 50 1/s point at the smallest A' is fig7-quick's (same scene)")
-    spreads = [abs(norm5[(41.7e6, 50.0, a)] - norm5[(41.7e6, 12.5, a)]) for a in a5]
-    spread = max(spreads[1:])  # from the second A' up (fig5 above: tau_c parts with the rate at the smallest)
+    spreads = [abs(norm5[(41.7e6, 50.0, a)] - norm5[(41.7e6, SLOW, a)]) for a in a5]
+    spread = max(spreads)
     floor = max(spread, SPREAD_FLOOR)
-    print("      rate spread at 41.7 MPa |norm(50) - norm(12.5)| (fig5-quick): " + ", ".join(
+    print(f"      rate spread at 41.7 MPa |norm(50) - norm({SLOW:g})| (fig5-quick): " + ", ".join(
         f"A' {a / 1e6:g} MPa: {s:.5f}" for a, s in zip(a5, spreads)) + f"; max {spread:.5f}")
     small = [norm[(sn, 50.0, a_vals[0])] for sn in (20e6, 41.7e6, 65e6)]
     sep = max(small) - min(small)
