@@ -52,4 +52,23 @@ def kill_when(cmd, db, after, target=None, env=None, timeout=120):
                 killed = pid
                 break
     _, err = proc.communicate(timeout=timeout)
+    wait_gone(db, deadline)
     return proc.returncode, err, finished_runs(db), killed
+
+
+def wait_gone(marker, deadline):
+    """Waits (to `deadline`, a time.time()) until no process's command line contains `marker`: mpirun
+    can return while a rank it signalled is still exiting, holding the store's writer lock."""
+    while time.time() < deadline:
+        alive = False
+        for p in os.listdir("/proc"):
+            if not p.isdigit() or int(p) == os.getpid():
+                continue
+            try:
+                cmd = open(f"/proc/{p}/cmdline", "rb").read().replace(b"\0", b" ").decode()
+            except OSError:
+                continue
+            alive = alive or marker in cmd
+        if not alive:
+            return
+        time.sleep(0.05)
