@@ -13,6 +13,7 @@
 
 #include "engine/params.hpp"
 #include "sweep/store.hpp"
+#include "sweep/study.hpp"
 
 namespace hca::sweep {
 
@@ -60,6 +61,28 @@ void copy_store(const std::string& from, const std::string& to) {
 }
 
 void merge_into(Store& dst, const std::string& out, const std::vector<std::string>& inputs, bool force);
+
+// Replaces main's records of the runs listed in TABLE (a one-column table of run ids) by those of
+// the attached store `src`: the run row, its outcomes, profiles and (with `series`) its series.
+void copy_runs(Store& dst, const std::string& table, bool series) {
+  const std::string in = "run_id IN (SELECT run_id FROM " + table + ")";
+  for (const char* t : {"outcomes", "series", "profiles", "runs"})
+    dst.exec(fmt::format("DELETE FROM main.{} WHERE {}", t, in));
+  // runs by the input's own columns (a store before schema 4 has no status_class), whose class
+  // is then set from the status
+  std::string run_columns;
+  {
+    Stmt q(dst.db(), "SELECT name FROM pragma_table_info('runs', 'src') WHERE name != 'status_class'");
+    while (q.step()) run_columns += (run_columns.empty() ? "" : ", ") + q.text(0);
+  }
+  dst.exec(fmt::format("INSERT INTO main.runs ({0}) SELECT {0} FROM src.runs WHERE {1}", run_columns, in));
+  dst.exec("UPDATE main.runs SET status_class = " + status_class_sql("status") + " WHERE " + in);
+  dst.exec("INSERT INTO main.outcomes SELECT * FROM src.outcomes WHERE " + in);
+  if (series) dst.exec("INSERT INTO main.series SELECT * FROM src.series WHERE " + in);
+  // a store written before schema 3 has no profiles table
+  if (dst.table_exists("src", "profiles")) dst.exec("INSERT INTO main.profiles SELECT * FROM src.profiles WHERE " + in);
+}
+
 
 }  // namespace
 
@@ -174,26 +197,7 @@ void merge_into(Store& dst, const std::string& out, const std::vector<std::strin
             "CREATE TEMP TABLE better AS SELECT s.run_id FROM src.runs s LEFT JOIN main.runs m "
             "ON m.run_id = s.run_id WHERE m.run_id IS NULL OR ({}) > ({})",
             rank("s"), rank("m")));
-        for (const char* t : {"outcomes", "series", "profiles", "runs"})
-          dst.exec(fmt::format("DELETE FROM main.{} WHERE run_id IN (SELECT run_id FROM temp.better)", t));
-        // runs by the input's own columns (a store before schema 4 has no status_class), whose class
-        // is then set from the status
-        std::string run_columns;
-        {
-          Stmt q(dst.db(), "SELECT name FROM pragma_table_info('runs', 'src') WHERE name != 'status_class'");
-          while (q.step()) run_columns += (run_columns.empty() ? "" : ", ") + q.text(0);
-        }
-        dst.exec(fmt::format("INSERT INTO main.runs ({0}) SELECT {0} FROM src.runs "
-                             "WHERE run_id IN (SELECT run_id FROM temp.better)", run_columns));
-        dst.exec("UPDATE main.runs SET status_class = " + status_class_sql("status") +
-                 " WHERE run_id IN (SELECT run_id FROM temp.better)");
-        for (const char* t : {"outcomes", "series"})
-          dst.exec(fmt::format(
-              "INSERT INTO main.{0} SELECT * FROM src.{0} WHERE run_id IN (SELECT run_id FROM temp.better)", t));
-        // a shard written before schema 3 has no profiles table
-        if (dst.table_exists("src", "profiles"))
-          dst.exec("INSERT INTO main.profiles SELECT * FROM src.profiles "
-                   "WHERE run_id IN (SELECT run_id FROM temp.better)");
+        copy_runs(dst, "temp.better", true);
         dst.exec("DROP TABLE temp.better");
       });
     } catch (...) {
@@ -208,5 +212,69 @@ void merge_into(Store& dst, const std::string& out, const std::vector<std::strin
 }
 
 }  // namespace
+
+}  // namespace hca::sweep
+
+namespace hca::sweep {
+
+// `hca sweep --reuse`: see store.hpp. The copy goes one source at a time, each in a transaction.
+std::vector<std::size_t> reuse_runs(Store& dst, const Study& st, const std::vector<std::string>& sources,
+                                    const std::vector<std::string>& wanted) {
+  std::vector<std::size_t> counts;
+  for (const auto& in : sources) {
+    if (!std::filesystem::exists(in))
+      throw InputError(SourceLoc{in, 0, 0}, "--reuse", in, "no such results store",
+                       "a study's store written by hca sweep, e.g. results/<study>/study.sqlite");
+    if (std::filesystem::equivalent(in, dst.path()))
+      throw InputError(SourceLoc{in, 0, 0}, "--reuse", in, "the store to reuse from is this sweep's own store",
+                       "another study's store");
+    { Store check(in, Store::Mode::read); }  // schema version and quick_check before anything is read
+    if (st.fields) {  // a run's HDF5 fields belong in this study's folder: every run is computed here
+      counts.push_back(0);
+      continue;
+    }
+    Stmt att(dst.db(), "ATTACH DATABASE ?1 AS src");
+    att.bind(1, in);
+    att.run();
+    std::size_t n = 0;
+    try {
+      bool src_series = true;
+      {
+        Stmt s(dst.db(), "SELECT settings FROM src.study WHERE id = 1");
+        if (s.step()) src_series = nlohmann::json::parse(s.text(0)).value("series", true);
+      }
+      dst.transaction([&] {
+        dst.exec("CREATE TEMP TABLE wanted (run_id TEXT PRIMARY KEY)");
+        Stmt w(dst.db(), "INSERT OR IGNORE INTO temp.wanted (run_id) VALUES (?1)");
+        for (const auto& id : wanted) {
+          w.bind(1, id);
+          w.run();
+        }
+        // The same run id and the same resolved scene, output settings included (a run id leaves
+        // out output.*), ended as a result or a named stop (class finished or not_fitted; a failed
+        // run is computed again), with no fields file, and with a series when this study keeps one.
+        dst.exec(fmt::format(
+            "CREATE TEMP TABLE reused AS SELECT s.run_id FROM src.runs s JOIN main.runs m ON m.run_id = s.run_id "
+            "WHERE s.run_id IN (SELECT run_id FROM temp.wanted) AND s.scene = m.scene AND ({}) IN ('finished', "
+            "'not_fitted') AND s.fields_file IS NULL AND {}",
+            status_class_sql("s.status"), st.series && !src_series ? "0" : "1"));
+        {
+          Stmt c(dst.db(), "SELECT count(*) FROM temp.reused");
+          c.step();
+          n = std::size_t(c.integer(0));
+        }
+        copy_runs(dst, "temp.reused", st.series);
+        dst.exec("DROP TABLE temp.reused");
+        dst.exec("DROP TABLE temp.wanted");
+      });
+    } catch (...) {
+      dst.exec("DETACH DATABASE src");
+      throw;
+    }
+    dst.exec("DETACH DATABASE src");
+    counts.push_back(n);
+  }
+  return counts;
+}
 
 }  // namespace hca::sweep

@@ -178,6 +178,10 @@ int run_sweep(const SweepOptions& o) {
   for (const auto& n : base_keys_swept(st)) std::cerr << "hca sweep: note: " << n << "\n";
   const std::string db = db_of(st);
   const fs::path results_dir = dir_of(db);
+  for (const auto& in : o.reuse)
+    if (fs::exists(db) && fs::exists(in) && fs::equivalent(in, db))
+      throw InputError(SourceLoc{in, 0, 0}, "--reuse", in, "the store to reuse from is this sweep's own store",
+                       "another study's store");
 
   // The distinct runs this invocation is responsible for, in design order. A run's shard is decided
   // by its run id (a hash), not its position, so a study that grows keeps every run in its shard.
@@ -248,6 +252,21 @@ int run_sweep(const SweepOptions& o) {
     if (redo) todo.push_back(Task{p, d.points[p].run_id, 1, {}});
     else ++skipped;
   }
+  if (!o.reuse.empty() && !todo.empty()) {
+    std::vector<std::string> wanted;
+    for (const auto& t : todo) wanted.push_back(t.run_id);
+    const auto counts = reuse_runs(store, st, o.reuse, wanted);
+    for (std::size_t k = 0; k < counts.size(); ++k)
+      if (!o.quiet)
+        std::cerr << fmt::format("hca sweep: reused {} from {}{}\n", count_of(counts[k], "run"), o.reuse[k],
+                                 st.fields ? " (none: this study writes fields, so its runs are computed here)" : "");
+    statuses = store.run_statuses();
+    std::erase_if(todo, [&](const Task& t) {
+      const bool got = is_finished(statuses[t.run_id]);
+      skipped += got ? 1 : 0;
+      return got;
+    });
+  }
   std::unique_ptr<Executor> pool;
   Executor* ex = farm.get();
   if (!ex) {
@@ -262,6 +281,7 @@ int run_sweep(const SweepOptions& o) {
                                {"shard", shard ? fmt::format("{}/{}", shard->index, shard->count) : ""},
                                {"force", o.force},
                                {"rerun_failed", o.rerun_failed},
+                               {"reuse", o.reuse},
                                {"provenance", provenance()}};
   const int session = store.begin_session(info);
   store.rebuild_view();

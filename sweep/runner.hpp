@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace hca::sweep {
 
@@ -26,6 +27,7 @@ struct SweepOptions {
   std::optional<Shard> shard;
   bool force = false, rerun_failed = false, quiet = false;
   std::string db;  // "" = results/<study>/study.sqlite (shard: shard-<i>-of-<n>.sqlite)
+  std::vector<std::string> reuse;  // stores to copy equal runs from before computing (reuse_runs)
 };
 
 // Returns the exit status (0; 1 when policy abort stopped the sweep). Bad input throws InputError.

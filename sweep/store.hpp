@@ -110,6 +110,14 @@ void export_csv(Store& store, std::ostream& out);
 // Inputs whose study names (study.name) differ are refused unless `force`; a failed merge leaves
 // OUT as it was and removes what it made (OUT.merging, and OUT.lock when this merge created it).
 void merge_stores(const std::string& out, const std::vector<std::string>& inputs, bool force = false);
+// `hca sweep --reuse SOURCE`: copies into `dst` each run of `wanted` (the runs this sweep would
+// compute) that a SOURCE store holds with the same run id and the same resolved scene text (its
+// output settings included), ended in class finished or not_fitted, without a fields file, and
+// with a series where study `st` keeps series; not in a study that writes fields. The run's
+// record is the source's (wall time, worker, provenance). Returns the count per source. A missing
+// or damaged SOURCE, or dst itself, is an InputError.
+std::vector<std::size_t> reuse_runs(Store& dst, const Study& st, const std::vector<std::string>& sources,
+                                    const std::vector<std::string>& wanted);
 
 std::string now_utc();
 // Whether a store could be written here: its folder is writable, and the file (if it exists).

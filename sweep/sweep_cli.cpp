@@ -1,5 +1,6 @@
 #include "sweep/sweep_cli.hpp"
 
+#include <filesystem>
 #include <thread>
 
 #include "engine/params.hpp"
@@ -14,6 +15,7 @@ void add_cli(CLI::App& app) {
   {
     struct Args {
       std::string study, shard, db;
+      std::vector<std::string> reuse;
       int jobs = 0;
       bool dry = false, force = false, rerun_failed = false, quiet = false;
     };
@@ -42,6 +44,11 @@ void add_cli(CLI::App& app) {
     for (const auto& name : statuses_of(StatusClass::failed)) failed += (failed.empty() ? "" : ", ") + name;
     c->add_flag("--rerun-failed", a->rerun_failed, "rerun failed runs (status class failed: " + failed + ")");
     c->add_option("--db", a->db, "database (default results/<study>/study.sqlite)");
+    c->add_option("--reuse", a->reuse,
+                  "before computing, copy the runs that this store holds with the same run id and the same "
+                  "resolved scene (output settings included), ended ok or at a named stop (repeatable; "
+                  "docs/sweep.md \"Reusing runs\")")
+        ->allow_extra_args(false);
     c->add_flag("-q,--quiet", a->quiet, "no progress output");
     c->callback([a] {
       SweepOptions o;
@@ -53,6 +60,16 @@ void add_cli(CLI::App& app) {
       o.rerun_failed = a->rerun_failed;
       o.quiet = a->quiet;
       o.db = a->db;
+      o.reuse = a->reuse;
+      for (const auto& in : o.reuse)  // before this sweep's own store is opened or made
+        if (!std::filesystem::exists(in))
+          throw InputError(SourceLoc{in, 0, 0}, "--reuse", in, "no such results store",
+                           "a study's store written by hca sweep, e.g. results/<study>/study.sqlite");
+      if (!o.reuse.empty() && (o.force || o.dry_run))
+        throw InputError(SourceLoc{"--reuse", 0, 0}, "--reuse", o.reuse.front(),
+                         o.force ? "--reuse with --force: --force computes every run again, so nothing would be reused"
+                                 : "--reuse with --dry-run: a dry run reads only this study's store",
+                         "--reuse without --force and --dry-run");
       const int rc = run_sweep(o);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });

@@ -146,13 +146,14 @@ TEST(Shear, BadInputIsRefused) {
 // plane stress, dry, the layer's material as a uniaxial sample. It leaves the elastic line where
 // sigma (1/sqrt(3) - beta/3) = Y0 (the default Y0 = 13.56 MPa with beta = 0.57: 35.0 MPa, 0.5
 // sigma_c) and fails at sigma_c after hardening with the default h = 0.3 GPa (a plastic shear
-// strain of 4.52 %). Measured: yield 35.08 and peak 70.05 MPa (before the identification, Y0 =
-// 21.7 MPa and h = 2 GPa: 56.3 and 69.8 MPa); tolerance 1%.
+// strain of 4.52 %). W/d = 14 (element size 0.714 mm, 1.1 s; W/d = 20 took 3 s for the same
+// facts). Measured: yield 35.08 and peak 70.15 MPa (70.05 at W/d = 20, 70.88 at W/d = 10; before
+// the identification, Y0 = 21.7 MPa and h = 2 GPa: 56.3 and 69.8 MPa); tolerance 1%.
 TEST(Shear, InterfaceUniaxialDiagramYieldsAtY0AndFailsAtSigmaC) {
   const Material m = ShearParams::of(shear_scene({})).interface;
   auto num = [](double v) { return std::to_string(v); };
   const Scene s = test::scene_of(
-      {"sample.element_size=0.0005", "loading.strain_rate=25", "solid.plasticity=true", "run.max_strain=0.2",
+      {"sample.element_size=0.000714", "loading.strain_rate=25", "solid.plasticity=true", "run.max_strain=0.2",
        "solid.hardening_modulus=" + num(m.hardening_modulus_Pa),
        "solid.yield_stress=" + num(m.yield_stress_Pa),
        "solid.internal_friction=" + num(m.internal_friction), "solid.dilatancy=" + num(m.dilatancy)});

@@ -37,7 +37,7 @@ import sys
 
 from study_util import ROOT, check, finish, run, workdir
 
-STUDIES = {"fig4-quick": "fig4", "fig5-quick": "fig5", "fig7-quick": "fig7"}
+STUDIES = {"fig5-quick": "fig5", "fig4-quick": "fig4", "fig7-quick": "fig7"}
 SKIP_REPORT = os.environ.get("HCA_SHEAR_SKIP_REPORT", "") not in ("", "0")
 
 # The rate collapse at equal A' (the gtest it replaces asked 1 % at A' = 200 MPa; measured at the
@@ -116,11 +116,23 @@ def hinge(xs, ys):
     return best
 
 
+# fig7-quick's runs that are fig5-quick's (A' = 2 MPa and k = 0 at 41.7 MPa) and fig4-quick's
+# (k = 0 at 20 MPa): the same resolved scenes, so `hca sweep --reuse` copies them (docs/sweep.md
+# "Reusing runs"); the sweeps go in the order of STUDIES.
+REUSE = {"fig7-quick": (["fig5-quick", "fig4-quick"], 3)}
+
+
 def sweep_and_report(work, study):
     out = os.path.join(work, study)
     os.makedirs(out)
     db = os.path.join(out, "study.sqlite")
-    run(["sweep", os.path.join("studies", f"{study}.toml"), "--jobs", "2", "--db", db], ROOT, f"sweep {study}")
+    sources, expect = REUSE.get(study, ([], 0))
+    more = [a for s in sources for a in ("--reuse", os.path.join(work, s, "study.sqlite"))]
+    p = run(["sweep", os.path.join("studies", f"{study}.toml"), "--jobs", "2", "--db", db] + more, ROOT,
+            f"sweep {study}")
+    if sources:
+        got = sum(int(line.split()[3]) for line in p.stderr.splitlines() if line.startswith("hca sweep: reused "))
+        check(got == expect, f"{study}: {got} runs reused from {', '.join(sources)} (expected {expect})")
     rs = results(db)
     bad = [(r["run_id"], r["status"], r.get("message")) for r in rs if r["status"] != "ok"]
     check(bool(rs) and not bad, f"{study}: all {len(rs)} runs ok" + (f" (not ok: {bad})" if bad else ""))
