@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "fit/drawn_line.hpp"
 #include "fit/error.hpp"
 #include "fit/plot.hpp"
 #include "fit/report.hpp"
@@ -144,7 +145,52 @@ Eq15 fit_eq15(const Curve& curve, int bootstrap) {
   return fit::fit_eq15(t, bootstrap, curve.undrained ? curve.undrained->tau_Pa : NAN);
 }
 
-std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a) { return fit::evaluate(f.full, a); }
+const fit::FitResult& eq15_used(const Eq15& f) { return f.has_reduced && f.used != "eq. 15" ? f.reduced : f.full; }
+
+std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a) { return fit::evaluate(eq15_used(f), a); }
+
+FitLine fit_line(const Eq15& f, const Curve& curve, int n) {
+  FitLine l;
+  std::vector<double> px, py;
+  for (const Row* r : curve.points) {
+    px.push_back(r->a_prime_Pa);
+    py.push_back(r->tau_Pa);
+  }
+  l.a_Pa = fit::log_grid(px.front(), px.back(), n);
+  l.tau_Pa = eq15_curve(f, l.a_Pa);
+  const auto at_points = fit::evaluate(eq15_used(f), px);
+  l.scale_Pa = fit::max_abs_residual(py, at_points);
+  const auto e = fit::line_excursion(px, py, l.a_Pa, l.tau_Pa);
+  l.excursion_Pa = e.excursion;
+  l.at_a_Pa = e.at_x;
+  l.used = f.used;
+  l.drawn = l.excursion_Pa <= l.scale_Pa;
+  // the six-parameter fit's line, for comparison (the figures drew it before the rule chose)
+  const auto full_line = fit::evaluate(f.full, l.a_Pa), full_points = fit::evaluate(f.full, px);
+  l.record = {{"curve", curve.label()},
+              {"used", f.used},
+              {"drawn", l.drawn},
+              {"why_not_drawn", l.drawn ? "" : "it leaves the band of its neighbouring points by more than its residual scale"},
+              {"excursion_Pa", l.excursion_Pa},
+              {"residual_scale_Pa", l.scale_Pa},
+              {"at_a_prime_Pa", l.at_a_Pa},
+              {"points", {{"a_prime_Pa", px}, {"tau_Pa", py}, {"fit_tau_Pa", at_points}}},
+              {"line", {{"a_prime_Pa", l.a_Pa}, {"tau_Pa", l.tau_Pa}}},
+              {"six_parameter", {{"excursion_Pa", fit::line_excursion(px, py, l.a_Pa, full_line).excursion},
+                                 {"residual_scale_Pa", fit::max_abs_residual(py, full_points)},
+                                 {"fit_tau_Pa", full_points},
+                                 {"line_tau_Pa", full_line}}}};
+  return l;
+}
+
+std::string fit_line_note(const FitLine& l) {
+  return l.drawn ? std::string()
+                 : fmt::format("The eq. 15 line ({}) of {} is not drawn: between neighbouring points it leaves their band by "
+                               "{:.3g} MPa at A' = {:.3g} MPa, more than its residual scale {:.3g} MPa, so it would show a "
+                               "feature no point has.",
+                               l.used, l.record["curve"].get<std::string>(), l.excursion_Pa / 1e6, l.at_a_Pa / 1e6,
+                               l.scale_Pa / 1e6);
+}
 
 namespace {
 // One parameter's row: value ± SE, the 95 % bootstrap interval and (optionally) whether identified.

@@ -56,8 +56,26 @@ std::vector<Curve> curves_of(const std::vector<Row>& rows);
 using Derived = fit::Derived;
 using Eq15 = fit::Eq15Fit;
 Eq15 fit_eq15(const Curve& curve, int bootstrap);
+// The fit the identifiability rule selects (f.used): the six-parameter fit, or the one with tau2 = 0.
+const fit::FitResult& eq15_used(const Eq15& f);
+// tau_c of the selected fit at each A'.
 std::vector<double> eq15_curve(const Eq15& f, const std::vector<double>& a_prime);
 std::string eq15_table(const Eq15& f);
+
+// The line a figure draws for a curve's eq. 15 fit: the selected fit on a log grid of n points over
+// the curve's A' range, checked against the curve's points (fit/drawn_line.hpp): `drawn` when,
+// between neighbouring points, it stays within the fit's residual scale of their band. A line that
+// does not is left out of the figure, and the section says why (fit_line_note). `record` goes to
+// report.json "drawn_fits" with the points and the line, so that a test can check it independently.
+struct FitLine {
+  std::vector<double> a_Pa, tau_Pa;
+  double excursion_Pa = 0, scale_Pa = 0, at_a_Pa = 0;
+  std::string used;
+  bool drawn = false;
+  nlohmann::json record;
+};
+FitLine fit_line(const Eq15& f, const Curve& curve, int n);
+std::string fit_line_note(const FitLine& l);  // "" when drawn
 
 // tau_c of the continuum limit (model.md 11c items 16-18, h = 2 GPa, biot rule, b = 1) at sigma_N
 // (Fig. 4, k = 0) or at A' (Fig. 5a, sigma_N = 41.7 MPa, L0/L = 0.052); NaN where it gives none.

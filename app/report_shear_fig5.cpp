@@ -151,12 +151,17 @@ void fig5_write(ReportContext& c) {
     c.md << (k.undrained ? fmt::format(" {:.3f} | {:.3f} |", k.undrained->tau_Pa / 1e6, k.undrained->first_Pa / 1e6) : " – | – |");
   c.md << " | |\n\n";
 
-  // eq. 15 per rate
+  // eq. 15 per rate, and the line each figure draws (the selected fit, checked against the points)
   std::vector<shear::Eq15> fits;
-  for (const auto& k : curves) {
-    if (k.points.size() < 8) continue;
-    fits.push_back(shear::fit_eq15(k, 200));
-    c.summary["fig5"]["fits"][fmt::format("{:g}", k.rate_1_s)] = fit::to_json(fits.back().full);
+  std::map<std::size_t, shear::FitLine> lines;  // curve index -> its drawn line
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    if (curves[k].points.size() < 8) continue;
+    fits.push_back(shear::fit_eq15(curves[k], 200));
+    c.summary["fig5"]["fits"][fmt::format("{:g}", curves[k].rate_1_s)] = fit::to_json(fits.back().full);
+    lines.emplace(k, shear::fit_line(fits.back(), curves[k], 200));
+    auto rec = lines.at(k).record;
+    rec["figure"] = c.name + "-fig5a";
+    c.summary["drawn_fits"].push_back(rec);
   }
   const std::string spread_text =
       two_rates ? fmt::format("The spread between the rates at equal A' is at most {:.2f} % (at A' = {:.3g} MPa).",
@@ -224,11 +229,9 @@ void fig5_write(ReportContext& c) {
         y.push_back(r->tau_Pa);
       }
       ss.push_back(series(x, y, 1e6, 1e6, fmt::format("{:g} 1/s", curves[k].rate_1_s), k ? "s" : "o", kColors[k]));
-      if (k < fits.size() && curves[k].points.size() >= 8) {
-        const auto g = fit::log_grid(A.front(), A.back(), 200);
-        ss.push_back(series(g, shear::eq15_curve(fits[k], g), 1e6, 1e6, fmt::format("eq. 15, {:g} 1/s", curves[k].rate_1_s),
-                            k ? "--" : "-", kColors[k]));
-      }
+      if (const auto it = lines.find(k); it != lines.end() && it->second.drawn)
+        ss.push_back(series(it->second.a_Pa, it->second.tau_Pa, 1e6, 1e6,
+                            fmt::format("{}, {:g} 1/s", it->second.used, curves[k].rate_1_s), k ? "--" : "-", kColors[k]));
     }
     if (shear::same(r0.hardening_Pa, 2e9) && std::abs(r0.sigma_n_Pa - 41.7e6) < 1e3) {
       std::vector<double> x, y;
@@ -251,6 +254,8 @@ void fig5_write(ReportContext& c) {
                                         {"hlines", hl},
                                         {"series", ss}}}}};
     c.figure(c.name + "-fig5a", spec, "Fig. 5a: τc against A' at each rate, eq. 15 fitted per rate, the continuum limit");
+    for (const auto& [k, l] : lines)
+      if (!l.drawn) c.md << shear::fit_line_note(l) << "\n\n";
   }
 
   // Fig. 5b and Fig. 6: profiles at the fastest rate

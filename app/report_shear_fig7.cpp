@@ -212,8 +212,19 @@ void fig7_write(ReportContext& c) {
 
   // eq. 15 per curve
   std::map<const Curve*, shear::Eq15> fits;
+  std::map<const Curve*, shear::FitLine> lines;  // the line drawn (the selected fit, checked against the points)
   for (const auto& n : norms)
-    if (n.curve->points.size() >= 8) fits.emplace(n.curve, shear::fit_eq15(*n.curve, 200));
+    if (n.curve->points.size() >= 8) {
+      const auto& f = fits.emplace(n.curve, shear::fit_eq15(*n.curve, 200)).first->second;
+      const auto& l = lines.emplace(n.curve, shear::fit_line(f, *n.curve, 160)).first->second;
+      auto rec = l.record;
+      rec["figure"] = c.name + "-fig" + panel;
+      if (!shear::same(n.curve->rate_1_s, main_rate)) {  // the second rate's curve is drawn as points only
+        rec["drawn"] = false;
+        rec["why_not_drawn"] = "the second rate: points only";
+      }
+      c.summary["drawn_fits"].push_back(rec);
+    }
 
   for (const auto& bnd : boundaries) {
     nlohmann::json ss = nlohmann::json::array();
@@ -229,14 +240,13 @@ void fig7_write(ReportContext& c) {
       s["color"] = colors[li % 8];
       if (second) s["mfc"] = "none";
       ss.push_back(s);
-      if (const auto it = fits.find(n.curve); it != fits.end() && !second) {
-        const auto g = fit::log_grid(n.a.front(), n.a.back(), 160);
-        auto y = shear::eq15_curve(it->second, g);
+      if (const auto it = lines.find(n.curve); it != lines.end() && it->second.drawn && !second) {
+        const auto& l = it->second;
         nlohmann::json f = {{"x", nlohmann::json::array()}, {"y", nlohmann::json::array()}, {"label", nullptr},
                             {"style", "-"}, {"color", colors[li % 8]}, {"lw", 1.0}};
-        for (std::size_t i = 0; i < g.size(); ++i) {
-          f["x"].push_back(g[i] / 1e6);
-          f["y"].push_back(y[i] / n.curve->undrained->tau_Pa);
+        for (std::size_t i = 0; i < l.a_Pa.size(); ++i) {
+          f["x"].push_back(l.a_Pa[i] / 1e6);
+          f["y"].push_back(l.tau_Pa[i] / n.curve->undrained->tau_Pa);
         }
         ss.push_back(f);
       }
@@ -250,7 +260,7 @@ void fig7_write(ReportContext& c) {
                     {"series", ss}});
   }
   nlohmann::json spec = {{"title", fmt::format("Fig. {} ({}): normalised shear strength{}", panel, c.name,
-                                               fits.empty() ? "" : "; lines: eq. 15 per curve (six parameters)")},
+                                               fits.empty() ? "" : "; lines: eq. 15 per curve (the fit the rule selects)")},
                          {"ncols", 2},
                          {"panel_size", {5.6, 4.4}},
                          {"panels", pans}};
@@ -258,6 +268,9 @@ void fig7_write(ReportContext& c) {
            fmt::format("Fig. {}: τc/τc(k = 0) against A' by {}, one panel per fluid boundary of the surfaces (open: the "
                        "second rate)",
                        panel, level_name));
+  for (const auto& n : norms)
+    if (const auto it = lines.find(n.curve); it != lines.end() && shear::same(n.curve->rate_1_s, main_rate))
+      if (const auto note = shear::fit_line_note(it->second); !note.empty()) c.md << note << "\n\n";
 
   if (fits.empty()) {
     c.md << "Eq. 15 is not fitted: its six parameters need at least 8 values of A' per curve (the full study has them).\n\n";

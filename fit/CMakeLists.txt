@@ -12,6 +12,7 @@ add_library(hca_fit STATIC
   plot.cpp
   fit_cli.cpp
   shear_facts.cpp
+  drawn_line.cpp
 )
 # Public include dir = project root, so code includes "fit/xxx.hpp".
 get_filename_component(HCA_FIT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)

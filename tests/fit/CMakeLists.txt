@@ -6,6 +6,7 @@ add_executable(fit_tests
   test_c_solid_form.cpp
   test_eq15.cpp
   test_shear_facts.cpp
+  test_drawn_line.cpp
 )
 target_link_libraries(fit_tests PRIVATE hca_fit GTest::gtest_main)
 target_compile_definitions(fit_tests PRIVATE HCA_FIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")

@@ -34,6 +34,9 @@ hca_study_test(golden_uniaxial test_golden_uniaxial.py 600 "study;slow" 40)
 # The stability map's quick variant: every run ok within its balances, a named stop or a named
 # failure (docs/stability.md); ~20-40 s on 2 cores.
 hca_study_test(study_stability_map_quick test_stability_map.py 300 study)
+# Drawn fits must not invent features: every eq. 15 line of the committed shear figures stays within
+# its residual scale of its neighbouring points (results/*/report.json "drawn_fits"; ~0.1 s).
+hca_study_test(study_drawn_fits test_drawn_fits.py 60 study)
 # Every committed study file expands (hca sweep --dry-run), and the fast Fig. 1 studies are their
 # full ones' design with the mass scaling only (~2 s).
 hca_study_test(study_files test_study_files.py 120 study)
