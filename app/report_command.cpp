@@ -137,6 +137,10 @@ fit::Table rows_of_kind(const fit::Table& table, const std::map<long long, std::
     if (const auto k = kind_at.find(static_cast<long long>(point[i])); k != kind_at.end() && k->second == kind) {
       t.rows.push_back(table.rows[i]);
       if (i < table.lines.size()) t.lines.push_back(table.lines[i]);
+      for (const auto& [col, mask] : table.outside_validity) {  // the flags travel with their rows
+        auto& m = t.outside_validity[col];
+        m.push_back(i < mask.size() && mask[i]);
+      }
     }
   return t;
 }
@@ -155,6 +159,17 @@ void write_report(const std::string& study) {
     c.text = text_columns(store);
     for (const sweep::StoredRun& r : sweep::study_runs(store, sweep::RunSelection::ok)) kind_at[r.point] = r.kind;
     write_header(c, store);
+  }
+  // Values beyond the model's measured validity: every section's fit leaves them out (the table's
+  // flags, fit::Table::outside_validity); say how many.
+  for (const auto& [col, mask] : all.outside_validity) {
+    const auto n = std::count(mask.begin(), mask.end(), true);
+    if (n == 0) continue;
+    c.summary["outside_validity"][col] = n;
+    c.md << fmt::format("**Outside the model's validity:** {} of {} runs have their `{}` beyond the measured "
+                        "validity (docs/model.md, \"The validity envelope\"); the fits leave those values "
+                        "out.\n\n",
+                        n, all.rows.size(), col);
   }
   int written = 0;
   std::map<std::string, fit::Table> by_kind;  // the runs offered to each protocol's sections

@@ -61,6 +61,8 @@ std::vector<Row> rows_of(const ReportContext& c) {
   for (std::size_t i = 0; i < point.size(); ++i) {
     const auto it = scene.find(static_cast<long long>(point[i]));
     if (it == scene.end()) continue;
+    // a run whose strength is beyond the model's validity is left out (report_command.cpp counts it)
+    if (c.table.left_out_as_invalid(i, {"strength_Pa"})) continue;
     const nlohmann::json& s = it->second.second;
     Row r;
     r.table_row = i;

@@ -2,6 +2,8 @@
 // record of each fit (JSON beside the store, a row of its `fits` table).
 #include "app/study_table.hpp"
 
+#include "engine/validity.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -121,6 +123,30 @@ fit::Table load_study_table(const std::string& study) {
         t.rows[i].push_back(it == vals.end() ? std::numeric_limits<double>::quiet_NaN() : it->second);
       }
     }
+  }
+  // Values beyond the model's measured validity (engine/validity.hpp), from each run's stored scene:
+  // marked per outcome column, so that fits leave them out (fit::Table::outside_validity).
+  {
+    std::map<std::string, nlohmann::json> scene_of;
+    for (sweep::StoredRun& r : sweep::study_runs(store, sweep::RunSelection::ok)) scene_of[r.run_id] = std::move(r.scene);
+    std::map<std::string, std::size_t> runs_by_flag;  // "inertia:peak (strength_Pa, strain_at_peak)" -> runs
+    for (std::size_t i = 0; i < row_runs.size(); ++i) {
+      const auto it = scene_of.find(row_runs[i]);
+      if (it == scene_of.end() || !it->second.is_object()) continue;
+      for (const ValidityFlag& f : validity_flags(it->second)) {
+        ++runs_by_flag[fmt::format("{} ({}; {})", f.name, fmt::join(f.outcomes, ", "), f.text)];
+        for (const auto& col : f.outcomes) {
+          if (!t.has(col)) continue;
+          auto& mask = t.outside_validity[col];
+          mask.resize(t.rows.size(), false);
+          mask[i] = true;
+        }
+      }
+    }
+    for (const auto& [what, n] : runs_by_flag)
+      std::cerr << fmt::format("hca: note: {} of {} runs in {} are beyond the model's measured validity: {}; fits "
+                               "leave those values out (--include-outside-validity keeps them)\n",
+                               n, t.rows.size(), db, what);
   }
   if (!left_out.empty()) {
     std::string what;

@@ -219,8 +219,12 @@ CSolidFormResult rank_c_solid_forms(const Table& t, const CSolidFormOptions& o) 
     Data d;
     std::map<std::array<double, kNq>, int> material_of;
     std::vector<double> raw;  // strength of each used row
-    std::size_t dropped = 0;
+    std::size_t dropped = 0, invalid = 0;
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
+        if (t.left_out_as_invalid(i, {o.y_column})) {
+            ++invalid;
+            continue;
+        }
         const std::array<double, kNq> q = {E[i], law::CSolid::seed_bulk_modulus(K[i]), Kfl[i], sc[i], a[i], phi[i], b[i]};
         std::string bad;
         for (std::size_t j = 0; j < kNq && bad.empty(); ++j)
@@ -247,6 +251,7 @@ CSolidFormResult rank_c_solid_forms(const Table& t, const CSolidFormOptions& o) 
         R.a_fluid.push_back(A[i]);
     }
     if (dropped) R.warnings.push_back(fmt::format("{} rows dropped (missing or non-positive inputs)", dropped));
+    if (invalid) R.warnings.push_back(outside_validity_warning(invalid, {o.y_column}));
     const std::size_t n = d.y.size();
     R.n_points = n;
     R.n_materials = material_of.size();
@@ -273,7 +278,11 @@ CSolidFormResult rank_c_solid_forms(const Table& t, const CSolidFormOptions& o) 
     }
     R.y = d.y;
     R.material = d.mat;
-    if (n < 15) throw FitError(fmt::format("c_solid: too few points: {} usable runs (need at least 15)", n));
+    if (n < 15)
+        throw FitError(fmt::format("c_solid: too few points: {} usable runs (need at least 15){}", n,
+                                   invalid ? fmt::format("; {} more were left out as beyond the model's measured validity "
+                                                         "(--include-outside-validity keeps them)", invalid)
+                                           : std::string()));
 
     SolveOptions so;
     so.n_random_starts = o.n_random_starts;

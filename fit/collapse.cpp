@@ -96,8 +96,12 @@ CollapseResult collapse(const Table& t, const CollapseOptions& o) {
     // ---- rows ----
     std::vector<std::array<double, kNz>> lnz;
     std::vector<double> lnA;
-    std::size_t dropped = 0;
+    std::size_t dropped = 0, invalid = 0;
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
+        if (t.left_out_as_invalid(i, {o.y_column})) {
+            ++invalid;
+            continue;
+        }
         const std::array<double, kNz> z = {E[i], a[i], phi[i], law::CSolid::seed_bulk_modulus(K[i]),
                                             b[i], sc[i]};
         std::string bad;
@@ -126,8 +130,13 @@ CollapseResult collapse(const Table& t, const CollapseOptions& o) {
         R.rows.push_back(i);
     }
     if (dropped) R.warnings.push_back(fmt::format("{} rows dropped (missing or non-positive inputs)", dropped));
+    if (invalid) R.warnings.push_back(outside_validity_warning(invalid, {o.y_column}));
     const std::size_t n = lnA.size();
-    if (n < 5) throw FitError(fmt::format("collapse: too few points: {} usable runs (need at least 5)", n));
+    if (n < 5)
+        throw FitError(fmt::format("collapse: too few points: {} usable runs (need at least 5){}", n,
+                                   invalid ? fmt::format("; {} more were left out as beyond the model's measured validity "
+                                                         "(--include-outside-validity keeps them)", invalid)
+                                           : std::string()));
     const double yr = y_range(R.y);
 
     SolveOptions so;

@@ -32,7 +32,7 @@ struct Args {
     std::vector<std::string> fix, bound;
     int bootstrap = 0, starts = 6, folds = 5;
     std::uint64_t seed = 1;
-    bool drop = false;
+    bool drop = false, include_outside = false;
     // plot
     std::string fit_json, series, out, title, x_label, y_label, series_label;
     std::vector<std::string> hlines;
@@ -101,7 +101,11 @@ const std::string& source_of(const Args& a) { return a.db.empty() ? a.study : a.
 Table load(const Args& a, const CliHooks& h) {
     if (!a.data.empty() && !source_of(a).empty()) throw FitError("give either --data or STUDY (or --db), not both");
     if (!a.data.empty()) return read_csv(a.data);
-    if (!source_of(a).empty() && h.load_study) return h.load_study(source_of(a));
+    if (!source_of(a).empty() && h.load_study) {
+        Table t = h.load_study(source_of(a));
+        t.keep_outside_validity = a.include_outside;
+        return t;
+    }
     throw FitError(h.load_study ? "no input: give STUDY.toml, --db STORE or --data FILE.csv"
                                 : "no input: give --data FILE.csv");
 }
@@ -171,6 +175,8 @@ void add_common(CLI::App* s, Args& a, const CliHooks& h, bool plot) {
     if (h.load_study) {
         s->add_option("study", a.study, "study file whose runs are read from the store");
         s->add_option("--db", a.db, "results store to read (default: the study's results/<name>/study.sqlite)");
+        s->add_flag("--include-outside-validity", a.include_outside,
+                    "keep the values beyond the model's measured validity (left out by default, and counted)");
     }
     s->add_option("--law", a.law, fmt::format("law: {}", fmt::join(accepted_laws(plot), ", ")))->required();
     s->add_option("--x", a.x, "x column (default: logistic a_fluid_Pa, dilatancy loading.normal_stress, shear "

@@ -85,8 +85,12 @@ FitResult fit_law(const std::string& law_name, const Table& table, const FitOpti
     std::vector<double> x, y, sg;
     std::vector<std::size_t> rows;
     std::vector<std::string> warnings;
-    std::size_t dropped = 0;
+    std::size_t dropped = 0, invalid = 0;
     for (std::size_t i = 0; i < xa.size(); ++i) {
+        if (table.left_out_as_invalid(i, {xc, yc, o.sigma_column})) {
+            ++invalid;
+            continue;
+        }
         std::string bad;
         if (!std::isfinite(xa[i])) bad = fmt::format("column '{}' is not a finite number", xc);
         else if (law.positive_x && !(xa[i] > 0.0))
@@ -106,7 +110,12 @@ FitResult fit_law(const std::string& law_name, const Table& table, const FitOpti
         rows.push_back(i);
     }
     if (dropped) warnings.push_back(fmt::format("{} rows dropped (non-finite or out-of-domain x, y or sigma)", dropped));
-    if (x.empty()) throw FitError(fmt::format("{}: no usable rows for law '{}'", table.source.empty() ? "table" : table.source, law.name));
+    if (invalid) warnings.push_back(outside_validity_warning(invalid, table.flagged_columns({xc, yc, o.sigma_column})));
+    if (x.empty())
+        throw FitError(fmt::format("{}: no usable rows for law '{}'{}", table.source.empty() ? "table" : table.source, law.name,
+                                   invalid ? fmt::format(": {} rows were left out as beyond the model's measured validity "
+                                                         "(--include-outside-validity keeps them)", invalid)
+                                           : std::string()));
 
     Problem pb;
     pb.params = law.specs(x, y);

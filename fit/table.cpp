@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "fit/error.hpp"
 
@@ -16,6 +17,31 @@ long Table::find(const std::string& name) const {
     for (std::size_t j = 0; j < columns.size(); ++j)
         if (columns[j] == name) return static_cast<long>(j);
     return -1;
+}
+
+bool Table::left_out_as_invalid(std::size_t row, const std::vector<std::string>& cols) const {
+    if (keep_outside_validity) return false;
+    for (const auto& c : cols) {
+        const auto it = outside_validity.find(c);
+        if (it != outside_validity.end() && row < it->second.size() && it->second[row]) return true;
+    }
+    return false;
+}
+
+std::vector<std::string> Table::flagged_columns(const std::vector<std::string>& cols) const {
+    std::vector<std::string> out;
+    for (const auto& c : cols) {
+        const auto it = outside_validity.find(c);
+        if (it != outside_validity.end() && std::find(it->second.begin(), it->second.end(), true) != it->second.end())
+            out.push_back(c);
+    }
+    return out;
+}
+
+std::string outside_validity_warning(std::size_t n, const std::vector<std::string>& columns) {
+    return fmt::format("{} {} left out: their {} {} beyond the model's measured validity there (docs/model.md, \"The validity "
+                       "envelope\"); --include-outside-validity keeps them",
+                       n, n == 1 ? "row" : "rows", fmt::join(columns, " or "), columns.size() == 1 ? "is" : "are");
 }
 
 std::string Table::column_list() const {

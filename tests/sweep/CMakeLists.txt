@@ -8,7 +8,7 @@ gtest_discover_tests(sweep_tests PROPERTIES LABELS unit)
 find_program(HCA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(HCA_SYSTEM_PYTHON)
   foreach(t malformed failures resume jobs fields mpi_shards mpi_faults cli inspect grow derive run_fields
-            design_limits store_open merge_atomic profiles status_class contract reuse)
+            design_limits store_open merge_atomic profiles status_class contract reuse validity_fit)
     add_test(NAME sweep_${t}
              COMMAND ${HCA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
     # Labels (docs/reliability.md): the tests that only read studies (no run) are `unit`; the

@@ -78,9 +78,12 @@ expect(p.returncode == 0 and "as stored" in p.stdout and f"ok               {len
 p = T.hca("export", study, "--out", os.path.join(work, "r.csv"), check=False, cwd=work)
 expect(p.returncode == 0 and len(open(os.path.join(work, "r.csv")).read().splitlines()) == len(ref) + 1,
        "export without the base scene", p)
-p = T.hca("fit", study, "--law", "dilatancy", "--x", "loading.strain_rate", check=False, cwd=work)
+# (the tiny scene's runs are beyond the quasi-static limit, inertia number 0.1-0.2, so their
+# strengths are flagged; the store mechanics tested here keep them: --include-outside-validity)
+OUTSIDE = "--include-outside-validity"
+p = T.hca("fit", study, "--law", "dilatancy", "--x", "loading.strain_rate", OUTSIDE, check=False, cwd=work)
 expect(p.returncode == 0 and "cannot be expanded now" in p.stderr, "fit without the base scene", p)
-p = T.hca("plot", study, "--law", "dilatancy", "--x", "loading.strain_rate", "--out", os.path.join(work, "pl"),
+p = T.hca("plot", study, "--law", "dilatancy", "--x", "loading.strain_rate", OUTSIDE, "--out", os.path.join(work, "pl"),
           check=False, cwd=work)
 expect(p.returncode == 0 and os.path.exists(os.path.join(work, "pl.png")), "plot without the base scene", p)
 # collapse: needs E, K, phi0, b, sigma_c, K_s, eta ... which this wet study does not sweep.
@@ -91,7 +94,7 @@ open(wet, "w").write(f'base = "{wet_base}"\n[study]\nname = "wet"\n[[factor]]\nk
                      'key = "solid.permeability"\nlogspace = [1e-18, 1e-12, 7]\n')
 T.hca("sweep", wet, "-q", "--jobs", "2", cwd=work)
 os.remove(wet_base)
-p = T.hca("fit", wet, "--law", "collapse", check=False, cwd=work)
+p = T.hca("fit", wet, "--law", "collapse", OUTSIDE, check=False, cwd=work)
 expect(p.returncode == 0 and "collapse needs column" not in p.stderr,
        "fit --law collapse finds the unswept material columns in the stored scenes", p)
 

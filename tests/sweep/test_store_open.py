@@ -34,9 +34,11 @@ def expect(cond, what, p=None):
             print(f"   exit {p.returncode}\n   stdout: {p.stdout[-400:]}\n   stderr: {p.stderr[-600:]}")
 
 
+# (the tiny scene's strengths are beyond the quasi-static limit; the readers keep them here)
 READERS = [("status", study), ("runs", study), ("export", study),
-           ("fit", study, "--law", "dilatancy", "--x", "loading.strain_rate"),
-           ("plot", study, "--law", "dilatancy", "--x", "loading.strain_rate", "--out", os.path.join(work, "out", "pl"))]
+           ("fit", study, "--law", "dilatancy", "--x", "loading.strain_rate", "--include-outside-validity"),
+           ("plot", study, "--law", "dilatancy", "--x", "loading.strain_rate", "--include-outside-validity",
+            "--out", os.path.join(work, "out", "pl"))]
 os.makedirs(os.path.join(work, "out"))
 os.chmod(os.path.join(work, "out"), 0o777)  # the plot's own output: writable by the user of the read-only case
 
