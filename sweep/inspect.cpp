@@ -1,7 +1,10 @@
 // `hca runs`, `hca show`, `hca export --series`: a study's store read without SQL.
 #include "sweep/inspect.hpp"
 
+#include "engine/validity.hpp"
+
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -246,12 +249,24 @@ int list_runs(const std::string& source, const std::string& db_opt) {
   head.push_back("strength_MPa");
   std::vector<std::vector<std::string>> rows;
   std::map<std::string, int> by_status;
+  std::set<std::string> flagged;
   while (q.step()) {
     std::vector<std::string> r;
     for (std::size_t k = 0; k + 1 < head.size(); ++k)
       r.push_back(col.count(head[k]) ? cell_text(q, col[head[k]]) : "-");
     const auto it = col.find("strength_Pa");
-    r.push_back(it == col.end() || q.is_null(it->second) ? "-" : fmt::format("{:.4f}", q.real(it->second) * 1e-6));
+    std::string mark;  // "*": the strength is beyond the model's measured validity (engine/validity.hpp)
+    if (it != col.end() && !q.is_null(it->second) && col.count("run_id")) {
+      Stmt sc(s.db(), "SELECT scene FROM runs WHERE run_id = ?1");
+      sc.bind(1, cell_text(q, col["run_id"]));
+      if (sc.step())
+        for (const ValidityFlag& f : validity_flags(nlohmann::json::parse(sc.text(0))))
+          if (std::find(f.outcomes.begin(), f.outcomes.end(), "strength_Pa") != f.outcomes.end()) {
+            mark = "*";
+            flagged.insert(f.name + ": " + f.text);
+          }
+    }
+    r.push_back(it == col.end() || q.is_null(it->second) ? "-" : fmt::format("{:.4f}{}", q.real(it->second) * 1e-6, mark));
     ++by_status[r[2]];
     rows.push_back(std::move(r));
   }
@@ -272,6 +287,10 @@ int list_runs(const std::string& source, const std::string& db_opt) {
   };
   line(head);
   for (const auto& r : rows) line(r);
+  for (const auto& f : flagged)
+    std::cout << fmt::format("# * strength beyond the model's measured validity ({}): hca fit and hca report leave it "
+                             "out (docs/model.md, \"The validity envelope\")\n",
+                             f);
   return 0;
 }
 
@@ -343,6 +362,13 @@ int show_run(const std::string& target, const std::string& source, const std::st
   }
   if (o.empty()) std::cout << "outcomes: none (status " << status << ")\n";
   else print_outcomes(o, is_finished(status) ? "outcomes" : "outcomes (of the failed run; not in `results`)");
+  if (scene.is_object() && scene.contains("scene.kind")) {
+    const auto flags = validity_flags(scene);
+    std::cout << "validity: " << (flags.empty() ? "inside the model's measured validity" : "") << "\n";
+    for (const auto& fl : flags)
+      std::cout << fmt::format("  outside: {} ({}): {}; hca fit and hca report leave them out\n", fl.name, fl.text,
+                               fmt::join(fl.outcomes, ", "));
+  }
   print_scene(scene);
   std::int64_t series_rows = 0;
   {

@@ -29,8 +29,12 @@ lines = [l for l in p.stdout.splitlines() if l and not l.startswith("#")]
 expect(p.returncode == 0 and lines[0].split()[:4] == ["point", "run_id", "status", "loading.strain_rate"]
        and len(lines) == 1 + len(ref), "runs STUDY lists every run", p)
 row = lines[1].split()
-expect(row[1] == ref[0]["run_id"] and row[2] == "ok" and abs(float(row[-1]) - ref[0]["strength_Pa"] / 1e6) < 1e-3,
+expect(row[1] == ref[0]["run_id"] and row[2] == "ok" and abs(float(row[-1].rstrip("*")) - ref[0]["strength_Pa"] / 1e6) < 1e-3,
        "runs: run id, status and strength of point 0", p)
+# the tiny scene at 60-120 1/s is past the quasi-static limit: each strength carries the mark, and
+# the footnote names the flag (docs/model.md, "The validity envelope")
+expect(all(l.split()[-1].endswith("*") for l in lines[1:]) and "# * strength beyond the model's measured validity "
+       "(inertia:peak: inertia number" in p.stdout, "runs: flagged strengths are marked, with the footnote", p)
 p2 = T.hca("runs", db, check=False, cwd=work)
 expect(p2.stdout.splitlines()[1:] == p.stdout.splitlines()[1:], "runs DB equals runs STUDY", p2)
 
