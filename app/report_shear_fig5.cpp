@@ -75,10 +75,10 @@ void fig5_write(ReportContext& c) {
   for (const auto& k : curves) rates += fmt::format("{}{:g}", rates.empty() ? "" : ", ", k.rate_1_s);
   c.md << fmt::format(
       "## Fig. 5a: shear strength against A' = η ε̇ L²/(4k)\n\n"
-      "σN = {:g} MPa, L0/L = {:.4f} ({} rows of {} spacings), `{}` surfaces, h = {:g} GPa, b = {:g}, `{}` rule; "
-      "rates {} 1/s (k scaled with the rate so that A' is the same); {} runs.\n\n",
-      r0.sigma_n_Pa / 1e6, r0.width_fraction, r0.layer_rows, r0.spacings, r0.boundary, r0.hardening_Pa / 1e9, r0.b,
-      r0.rule, rates, rows.size());
+      "σN = {:g} MPa, L0/L = {:.4f} ({} rows of {} spacings), `{}` surfaces, h = {:g} GPa, Y0 = {:g} MPa, b = {:g}, "
+      "`{}` rule; rates {} 1/s (k scaled with the rate so that A' is the same); {} runs.\n\n",
+      r0.sigma_n_Pa / 1e6, r0.width_fraction, r0.layer_rows, r0.spacings, r0.boundary, r0.hardening_Pa / 1e9,
+      r0.yield_Pa / 1e6, r0.b, r0.rule, rates, rows.size());
 
   // the mean curve over rates and the spread between rates at equal A'
   const auto A = shear::levels([&] {
@@ -120,11 +120,15 @@ void fig5_write(ReportContext& c) {
   const bool minimum = two_rates && depth > 3 * spread && imin > 0;
   const double fall = (mean.back() - mean.front()) / mean.back();
 
+  // the continuum limit (model.md 11c item 18) was computed for the former layer only: h = 2 GPa,
+  // Y0 = 21.7 MPa, sigma_N = 41.7 MPa; at another layer it is neither tabulated nor drawn
+  const bool continuum = shear::same(r0.hardening_Pa, 2e9) && shear::same(r0.yield_Pa, 21.7e6) &&
+                         std::abs(r0.sigma_n_Pa - 41.7e6) < 1e3;
   c.md << "| A' (MPa) |";
   for (const auto& k : curves) c.md << fmt::format(" τc at {:g} 1/s (MPa) | first failure (MPa) |", k.rate_1_s);
-  c.md << " spread between rates | continuum (MPa) |\n|---|";
+  c.md << (continuum ? " spread between rates | continuum (MPa) |\n|---|" : " spread between rates |\n|---|");
   for (std::size_t k = 0; k < curves.size(); ++k) c.md << "---|---|";
-  c.md << "---|---|\n";
+  c.md << (continuum ? "---|---|\n" : "---|\n");
   for (std::size_t i = 0; i < A.size(); ++i) {
     c.md << fmt::format("| {:.4g} |", A[i] / 1e6);
     std::vector<double> v;
@@ -144,7 +148,7 @@ void fig5_write(ReportContext& c) {
     std::string cont = "–";
     for (const auto& p : shear::continuum_fig5())
       if (shear::same(p.x, A[i])) cont = fmt::format("{:.1f}", p.tau_Pa / 1e6);
-    c.md << fmt::format(" {} | {} |\n", sp, cont);
+    c.md << (continuum ? fmt::format(" {} | {} |\n", sp, cont) : fmt::format(" {} |\n", sp));
   }
   c.md << "| k = 0 |";
   for (const auto& k : curves)
@@ -175,14 +179,18 @@ void fig5_write(ReportContext& c) {
       : minimum ? fmt::format("The mean curve has an interior minimum at A' = {:.3g} MPa, {:.2f} % deep: {:.1f} times that spread.",
                             A[imin] / 1e6, 100 * depth, depth / spread)
               : fmt::format("The curve has {}: τc falls monotonically, by {:.1f} %, from A' = {:.3g} MPa to {:.3g} MPa and then "
-                            "stays level, as the continuum limit of ../shared/spec/model.md sec. 11c item 18 does (its "
-                            "values are in the table; they apply at h = 2 GPa, L0/L = 0.052, σN = 41.7 MPa). The "
+                            "stays level, {}. The "
                             "study shows none at its resolution ({} row spacings, {} layer rows) and at {}; docs/results.md "
                             "sets the resolutions side by side.",
                             depth > 0 ? fmt::format("no interior minimum deeper than three times that spread (the "
                                                     "deepest dip is {:.3f} %)", 100 * depth)
                                       : std::string("no interior minimum and no dip at all"),
-                            100 * fall, A.back() / 1e6, A.front() / 1e6, r0.spacings, r0.layer_rows, two_rates ? fmt::format("each of its rates (the fastest {:.0f}× the slowest)",
+                            100 * fall, A.back() / 1e6, A.front() / 1e6,
+                            continuum ? "as the continuum limit of ../shared/spec/model.md sec. 11c item 18 does (its values "
+                                        "are in the table; they apply at h = 2 GPa, L0/L = 0.052, σN = 41.7 MPa)"
+                                      : "as the continuum limit of ../shared/spec/model.md sec. 11c item 18 does at the "
+                                        "former layer (h = 2 GPa, Y0 = 21.7 MPa; it was not computed for this one)",
+                            r0.spacings, r0.layer_rows, two_rates ? fmt::format("each of its rates (the fastest {:.0f}× the slowest)",
                                                     curves.front().rate_1_s / curves.back().rate_1_s)
                                       : fmt::format("its one rate, {:g} 1/s", curves.front().rate_1_s)));
   c.summary["fig5"]["rate_spread"] = spread;
@@ -233,7 +241,7 @@ void fig5_write(ReportContext& c) {
         ss.push_back(series(it->second.a_Pa, it->second.tau_Pa, 1e6, 1e6,
                             fmt::format("{}, {:g} 1/s", it->second.used, curves[k].rate_1_s), k ? "--" : "-", kColors[k]));
     }
-    if (shear::same(r0.hardening_Pa, 2e9) && std::abs(r0.sigma_n_Pa - 41.7e6) < 1e3) {
+    if (continuum) {
       std::vector<double> x, y;
       for (const auto& p : shear::continuum_fig5()) {
         x.push_back(p.x);
@@ -358,10 +366,10 @@ void fig5_write(ReportContext& c) {
                         fall > 3 * spread ? "yes" : "no", -100 * fall, A.back() / 1e6, A.front() / 1e6);
     c.md << fmt::format("| an interior minimum, then a rise at small A' (region II) | yes, A'_crit ≈ 20 MPa | {} |\n",
                         minimum ? fmt::format("yes: {:.2f} % deep at A' = {:.3g} MPa; A'_crit {}", 100 * depth, A[imin] / 1e6, crit)
-                        : two_rates ? fmt::format("no (deepest dip {:.3f} %, the rate spread {:.2f} %); the continuum limit has "
-                                                  "none either", 100 * depth, 100 * spread)
-                                    : fmt::format("{} (deepest dip {:.3f} %; one rate); the continuum limit has none",
-                                                  depth > 0 ? "not decided" : "no", 100 * depth));
+                        : two_rates ? fmt::format("no (deepest dip {:.3f} %, the rate spread {:.2f} %){}", 100 * depth, 100 * spread,
+                                                  continuum ? "; the continuum limit has none either" : "")
+                                    : fmt::format("{} (deepest dip {:.3f} %; one rate){}", depth > 0 ? "not decided" : "no",
+                                                  100 * depth, continuum ? "; the continuum limit has none" : ""));
     c.md << fmt::format("| the layer's pore pressure at large A' | falls to zero | {:.2f} MPa at 0.96 ε_c^min ({:.2f} MPa at small A') |\n\n",
                         p_large / 1e6, p_small / 1e6);
   }
