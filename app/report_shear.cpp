@@ -354,26 +354,44 @@ void fig4_write(ReportContext& c) {
                                 {"two_branches", two},
                                 {"plastic_rising", rising}};
 
-  // table
-  c.md << "| σN (MPa) | τc (MPa) | first failure (MPa) | shear strain at peak | continuum (model.md 11c) | branch |\n"
-          "|---|---|---|---|---|---|\n";
+  // table; the continuum limit (model.md 11c items 16-17) was computed for the former layer only
+  const bool continuum = shear::same(r0.hardening_Pa, 2e9) && shear::same(r0.yield_Pa, 21.7e6);
+  c.md << (continuum ? "| σN (MPa) | τc (MPa) | first failure (MPa) | shear strain at peak | continuum (model.md 11c) | branch |\n"
+                       "|---|---|---|---|---|---|\n"
+                     : "| σN (MPa) | τc (MPa) | first failure (MPa) | shear strain at peak | segment of the hinge fit |\n"
+                       "|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < n; ++i) {
     std::string cont = "–";
     for (const auto& p : shear::continuum_fig4())
       if (shear::same(p.x, rows[i].sigma_n_Pa)) cont = fmt::format("{:.1f} ({})", p.tau_Pa / 1e6, pct(rows[i].tau_Pa / p.tau_Pa - 1, 1));
-    c.md << fmt::format("| {:g} | {:.2f} | {:.2f} | {:.3f} % | {} | {} |\n", rows[i].sigma_n_Pa / 1e6, rows[i].tau_Pa / 1e6,
-                        rows[i].first_Pa / 1e6, 100 * rows[i].strain_at_peak, cont, i < split ? "brittle" : "plastic");
+    const std::string branch = two ? (i < split ? "brittle" : "plastic") : (i < split ? "lower" : "upper");
+    c.md << (continuum ? fmt::format("| {:g} | {:.2f} | {:.2f} | {:.3f} % | {} | {} |\n", rows[i].sigma_n_Pa / 1e6,
+                                     rows[i].tau_Pa / 1e6, rows[i].first_Pa / 1e6, 100 * rows[i].strain_at_peak, cont, branch)
+                       : fmt::format("| {:g} | {:.2f} | {:.2f} | {:.3f} % | {} |\n", rows[i].sigma_n_Pa / 1e6,
+                                     rows[i].tau_Pa / 1e6, rows[i].first_Pa / 1e6, 100 * rows[i].strain_at_peak, branch));
   }
-  c.md << fmt::format(
-      "\nThe continuum column is the limit of ../shared/spec/model.md sec. 11c items 16–17 (h = 2 GPa, in "
-      "brackets our difference from it); it applies only to runs at h = 2 GPa, b = 1, biot rule.\n\n"
-      "**Two branches.** A hinge fit (two straight segments, the split with the least squared residual) puts the "
-      "break between σN = {:g} and {:g} MPa: dτc/dσN = {:.3f} on the brittle branch (failure before yield, the "
-      "Drucker–Prager value of the elastic state) and {:.3f} on the plastic branch (yield, then dilatancy "
-      "strengthening), {:.1f} times steeper; τc {} along the plastic branch. The continuum limit puts the change "
-      "between 10 and 20 MPa.\n\n",
-      split ? rows[split - 1].sigma_n_Pa / 1e6 : NAN, split ? rows[split].sigma_n_Pa / 1e6 : NAN, lo.slope, hi.slope,
-      hi.slope / lo.slope, rising ? "rises at every step" : "does not rise at every step");
+  if (continuum)
+    c.md << "\nThe continuum column is the limit of ../shared/spec/model.md sec. 11c items 16–17 (h = 2 GPa, in "
+            "brackets our difference from it); it applies only to runs at h = 2 GPa, b = 1, biot rule.\n";
+  c.md << "\n";
+  if (two)
+    c.md << fmt::format(
+        "**Two branches.** A hinge fit (two straight segments, the split with the least squared residual) puts the "
+        "break between σN = {:g} and {:g} MPa: dτc/dσN = {:.3f} on the brittle branch (failure before yield, the "
+        "Drucker–Prager value of the elastic state) and {:.3f} on the plastic branch (yield, then dilatancy "
+        "strengthening), {:.1f} times steeper; τc {} along the plastic branch.{}\n\n",
+        split ? rows[split - 1].sigma_n_Pa / 1e6 : NAN, split ? rows[split].sigma_n_Pa / 1e6 : NAN, lo.slope, hi.slope,
+        hi.slope / lo.slope, rising ? "rises at every step" : "does not rise at every step",
+        continuum ? " The continuum limit puts the change between 10 and 20 MPa." : "");
+  else
+    c.md << fmt::format(
+        "**Not the paper's two branches.** A hinge fit (two straight segments, the split with the least squared "
+        "residual) puts its break between σN = {:g} and {:g} MPa, with dτc/dσN = {:.3f} below and {:.3f} above ({:.2f} "
+        "times): the upper segment is not steeper than the lower, as a plastic branch after a brittle one would be. "
+        "Eq. 14 is fitted below to the upper segment, where the report looks for the plastic branch; that the "
+        "upper segment is one is the hinge's split, not a mechanism the runs show.\n\n",
+        split ? rows[split - 1].sigma_n_Pa / 1e6 : NAN, split ? rows[split].sigma_n_Pa / 1e6 : NAN, lo.slope, hi.slope,
+        hi.slope / lo.slope);
 
   // eq. 14 on the plastic branch, both readings
   std::vector<std::size_t> plastic;
@@ -400,9 +418,9 @@ void fig4_write(ReportContext& c) {
       f.why = e.what();
     }
   }
-  c.md << fmt::format("### Eq. 14 on the plastic branch ({} points, σN ≥ {:g} MPa)\n\n"
+  c.md << fmt::format("### Eq. 14 on the {} ({} points, σN ≥ {:g} MPa)\n\n"
                       "| reading | τ0 (MPa) | σN0 (MPa) | q | 95 % bootstrap of q | R² | AIC |\n|---|---|---|---|---|---|---|\n",
-                      plastic.size(), split < n ? rows[split].sigma_n_Pa / 1e6 : NAN);
+                      two ? "plastic branch" : "upper segment", plastic.size(), split < n ? rows[split].sigma_n_Pa / 1e6 : NAN);
   for (const auto& f : fits) {
     if (!f.ok) {
       c.md << fmt::format("| {} | not fitted: {} | | | | | |\n", f.formula, f.why);
@@ -444,12 +462,13 @@ void fig4_write(ReportContext& c) {
       x.push_back(p.x);
       y.push_back(p.tau_Pa);
     }
-    if (shear::same(r0.hardening_Pa, 2e9)) ss.push_back(series(x, y, 1e6, 1e6, "continuum limit (model.md 11c)", "s", "tab:green"));
+    if (continuum) ss.push_back(series(x, y, 1e6, 1e6, "continuum limit (model.md 11c)", "s", "tab:green"));
   }
   if (split) {
     std::vector<double> x = {rows.front().sigma_n_Pa, rows[split].sigma_n_Pa}, y;
     for (double v : x) y.push_back(lo.icpt + lo.slope * v);
-    ss.push_back(series(x, y, 1e6, 1e6, fmt::format("brittle branch, slope {:.2f}", lo.slope), ":", "0.5"));
+    ss.push_back(series(x, y, 1e6, 1e6, fmt::format("{}, slope {:.2f}", two ? "brittle branch" : "lower segment of the hinge fit",
+                                                      lo.slope), ":", "0.5"));
   }
   const char* fcol[] = {"tab:red", "tab:purple"};
   for (std::size_t k = 0; k < fits.size(); ++k)
